@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.25)
+project(softinv VERSION 0.1.0 LANGUAGES CXX C)
+
+# ---- options ---------------------------------------------------------------
+set(SOFTINV_CUDA "AUTO" CACHE STRING "Build the CUDA backends in gpu/: AUTO (if nvcc is found), ON, OFF")
+set_property(CACHE SOFTINV_CUDA PROPERTY STRINGS AUTO ON OFF)
+option(SOFTINV_BUILD_TESTS "Build the GoogleTest suites in tests/" ON)
+option(SOFTINV_BUILD_BENCH "Build the Google Benchmark suites in bench/ (not part of the default build)" OFF)
+option(SOFTINV_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Release, Debug, RelWithDebInfo, Sanitize)" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+# Sanitize: ASan + UBSan, exercised by CI on the tests.
+set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined")
+set(CMAKE_C_FLAGS_SANITIZE "${CMAKE_CXX_FLAGS_SANITIZE}")
+set(CMAKE_EXE_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined")
+set(CMAKE_SHARED_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined")
+
+# ---- dependencies ----------------------------------------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+set(BLA_VENDOR OpenBLAS)
+find_package(BLAS REQUIRED)
+
+add_library(softinv_suitesparse INTERFACE)
+target_include_directories(softinv_suitesparse SYSTEM INTERFACE ${SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(softinv_suitesparse INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY} ${METIS_LIBRARY} BLAS::BLAS)
+add_library(softinv::suitesparse ALIAS softinv_suitesparse)
+
+add_library(softinv_gmsh INTERFACE)
+target_include_directories(softinv_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
+target_link_libraries(softinv_gmsh INTERFACE ${GMSH_LIBRARY})
+add_library(softinv::gmsh ALIAS softinv_gmsh)
+
+# CUDA: auto-detected, overridable.
+set(SOFTINV_HAVE_CUDA OFF)
+if(NOT SOFTINV_CUDA STREQUAL "OFF")
+  include(CheckLanguage)
+  if(NOT CMAKE_CUDA_COMPILER AND EXISTS /usr/local/cuda/bin/nvcc)
+    set(CMAKE_CUDA_COMPILER /usr/local/cuda/bin/nvcc)
+  endif()
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    set(CMAKE_CUDA_ARCHITECTURES 90 CACHE STRING "CUDA architectures (sm_90 = Hopper)")
+    enable_language(CUDA)
+    find_package(CUDAToolkit REQUIRED)
+    set(SOFTINV_HAVE_CUDA ON)
+  elseif(SOFTINV_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "SOFTINV_CUDA=ON but no CUDA compiler was found")
+  endif()
+endif()
+message(STATUS "softinv: CUDA backends ${SOFTINV_HAVE_CUDA}")
+
+# Warnings for our own targets.
+add_library(softinv_warnings INTERFACE)
+target_compile_options(softinv_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter>)
+add_library(softinv::warnings ALIAS softinv_warnings)
+
+# ---- the project -----------------------------------------------------------
+add_subdirectory(core)
+add_subdirectory(gpu)   # before cpu/: the backend factory in cpu/ links it
+add_subdirectory(cpu)
+add_subdirectory(solvers)
+add_subdirectory(robots)
+add_subdirectory(apps)
+if(SOFTINV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SOFTINV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(SOFTINV_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

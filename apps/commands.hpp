@@ -1,0 +1,12 @@
+#pragma once
+/// @file commands.hpp
+/// Each `softinv` subcommand is one function that adds itself to the CLI11 app; one file per command.
+
+#include <CLI/CLI.hpp>
+
+namespace softinv::app {
+
+void add_static_command(CLI::App& app);    // cmd_static.cpp: softinv static
+void add_simulate_command(CLI::App& app);  // cmd_simulate.cpp: softinv simulate
+
+}  // namespace softinv::app

@@ -1,0 +1,26 @@
+/// @file main.cpp
+/// The `softinv` command-line program. All behaviour lives in the libraries; this only parses and prints.
+
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "core/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"softinv: FEM-based inverse control of soft robots (units: mm, kg, s)"};
+  app.require_subcommand(1);
+  softinv::app::add_static_command(app);
+  softinv::app::add_simulate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const softinv::Error& e) {
+    std::cerr << "softinv: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "softinv: unexpected error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,66 @@
+#pragma once
+/// @file mesh.hpp
+/// Tetrahedral mesh: rest positions, tetrahedra, region ids, outward boundary surface, node selections.
+
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace softinv {
+
+/// A tetrahedral volume mesh.
+struct TetMesh {
+  Eigen::MatrixX3d V;        ///< (#V × 3) rest positions, mm
+  Eigen::MatrixX4i T;        ///< (#T × 4) node indices of each tetrahedron (positive volume expected)
+  Eigen::VectorXi region;    ///< (#T) region id of each tetrahedron (0 when the file has none)
+  Eigen::MatrixX3i surface;  ///< (#F × 3) boundary triangles, counter-clockwise seen from outside
+
+  [[nodiscard]] Index num_nodes() const { return V.rows(); }
+  [[nodiscard]] Index num_tets() const { return T.rows(); }
+  [[nodiscard]] Index num_dofs() const { return 3 * V.rows(); }
+};
+
+/// A tetrahedron that cannot be simulated.
+struct BadTet {
+  Index index;    ///< row in T
+  double volume;  ///< signed volume, mm³ (≤ 0 or tiny)
+  std::string reason;
+};
+
+/// Signed volume of tetrahedron (a, b, c, d): det[b−a, c−a, d−a] / 6, mm³.
+double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// Tetrahedra with non-positive or relatively negligible volume.
+/// @param[in] V  (#V × 3) positions, mm
+/// @param[in] T  (#T × 4) tetrahedra
+/// @param[in] rel_tol  a tet is degenerate when |vol| < rel_tol · (mean edge length)³
+std::vector<BadTet> find_bad_tets(const Eigen::MatrixX3d& V, const Eigen::MatrixX4i& T, double rel_tol = 1e-10);
+
+/// Throws MeshError naming the first bad tetrahedra (index, volume) and how many there are in all;
+/// also checks that every index is in range and every coordinate finite.
+/// @param[in] what  a name for the mesh in the message (a file name, "trunk")
+void validate_mesh(const TetMesh& mesh, const std::string& what);
+
+/// Flips tetrahedra with negative volume (swaps two nodes); returns how many were flipped.
+Index orient_tets(TetMesh& mesh);
+
+/// Boundary faces (faces that belong to exactly one tetrahedron), oriented outward.
+/// @param[in] T  (#T × 4) positively oriented tetrahedra
+/// @return (#F × 3) triangles
+Eigen::MatrixX3i boundary_surface(const Eigen::MatrixX4i& T);
+
+/// Indices of the nodes inside the closed box [lo, hi].
+std::vector<Index> nodes_in_box(const Eigen::MatrixX3d& V, const Vec3& lo, const Vec3& hi);
+
+/// Indices of the nodes on the negative side of the plane n·x = d, within tol (n·x ≤ d + tol).
+std::vector<Index> nodes_below_plane(const Eigen::MatrixX3d& V, const Vec3& n, double d, double tol = 0.0);
+
+/// Quality of a tetrahedron in [0, 1]: 6√2 · volume / (rms edge length)³ (1 for a regular tet).
+double tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// Sum of node masses of a uniform-density mesh and the per-node lumped volume (a quarter of each
+/// adjacent tet), mm³.
+Eigen::VectorXd lumped_node_volumes(const TetMesh& mesh);
+
+}  // namespace softinv

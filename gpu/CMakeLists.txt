@@ -1,0 +1,15 @@
+# softinv::gpu — CUDA compliance backends (cuSPARSE, cuBLAS, cuSOLVER). Without CUDA, stub.cpp provides
+# the same functions, which throw NotCompiledError naming the CMake option SOFTINV_CUDA.
+if(SOFTINV_HAVE_CUDA)
+  file(GLOB SOFTINV_GPU_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cu ${CMAKE_CURRENT_SOURCE_DIR}/*_cuda.cpp)
+  add_library(softinv_gpu ${SOFTINV_GPU_SOURCES})
+  target_link_libraries(softinv_gpu
+    PUBLIC softinv::core
+    PRIVATE CUDA::cudart CUDA::cusparse CUDA::cublas CUDA::cusolver softinv::suitesparse)
+  set_target_properties(softinv_gpu PROPERTIES CUDA_SEPARABLE_COMPILATION OFF CUDA_RUNTIME_LIBRARY Shared)
+  target_compile_definitions(softinv_gpu PUBLIC SOFTINV_HAVE_CUDA=1)
+else()
+  add_library(softinv_gpu ${CMAKE_CURRENT_SOURCE_DIR}/stub.cpp)
+  target_link_libraries(softinv_gpu PUBLIC softinv::core PRIVATE softinv::warnings)
+endif()
+add_library(softinv::gpu ALIAS softinv_gpu)

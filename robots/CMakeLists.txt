@@ -1,0 +1,11 @@
+# softinv::robots — the paper's robots as small definitions that build a Scene.
+file(GLOB SOFTINV_ROBOTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(SOFTINV_ROBOTS_SOURCES)
+  add_library(softinv_robots ${SOFTINV_ROBOTS_SOURCES})
+else()
+  add_library(softinv_robots INTERFACE)
+endif()
+add_library(softinv::robots ALIAS softinv_robots)
+if(SOFTINV_ROBOTS_SOURCES)
+  target_link_libraries(softinv_robots PUBLIC softinv::core softinv::solvers softinv::cpu PRIVATE softinv::warnings)
+endif()

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, runs every test; then the sanitizer (ASan + UBSan) build of the tests.
+# This is the README's test command and what CI runs.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+./scripts/build.sh
+(cd build && ctest --output-on-failure -j"$(nproc)" --timeout 600)
+if [ "${SOFTINV_SKIP_SANITIZE:-0}" != "1" ]; then
+  cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Sanitize -DSOFTINV_CUDA=OFF >/dev/null
+  cmake --build build-sanitize -j"$(nproc)"
+  (cd build-sanitize && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
+     ctest --output-on-failure -j"$(nproc)" --timeout 900 -LE slow)
+fi
