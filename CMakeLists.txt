@@ -67,6 +67,9 @@ endif()
 message(STATUS "softinv: CUDA backends ${SOFTINV_HAVE_CUDA}")
 
 # Warnings for our own targets.
+# Drop shared libraries a binary does not use (GPU test binaries need no gmsh on the device machine).
+add_link_options(LINKER:--as-needed)
+
 add_library(softinv_warnings INTERFACE)
 target_compile_options(softinv_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter>)
