@@ -1,0 +1,95 @@
+/// @file backend_factory.cpp
+/// parse_backend_kind, backend_kind_name, make_backend and list_backends of core/compliance_backend.hpp.
+
+#include <array>
+#include <iostream>
+#include <mutex>
+#include <utility>
+
+#include <cholmod.h>
+
+#include "core/errors.hpp"
+#include "core/gpu_backends.hpp"
+#include "cpu/cholmod_backend.hpp"
+#include "cpu/cpu_ref_backend.hpp"
+
+namespace softinv {
+
+namespace {
+
+constexpr std::array<std::pair<BackendKind, std::string_view>, 5> kNames{{
+    {BackendKind::CpuRef, "cpu-ref"},
+    {BackendKind::Cpu, "cpu"},
+    {BackendKind::GpuSparse, "gpu-sparse"},
+    {BackendKind::GpuDense, "gpu-dense"},
+    {BackendKind::Auto, "auto"},
+}};
+
+/// Largest body for which `auto` prefers the dense GPU path (dense Cholesky costs ~n³, measured 5 ms at
+/// n = 6k on the H100 against about 7.6 ms for the whole dense path; beyond it the sparse factor wins).
+constexpr Index kAutoDenseMaxDofs = 4000;
+
+/// What `auto` resolves to for a body of `num_dofs` DoFs, and why, without creating anything.
+std::pair<BackendKind, std::string> resolve_auto(Index num_dofs) {
+  std::string why;
+  if (!gpu::device_available(&why)) return {BackendKind::Cpu, "no usable GPU (" + why + ")"};
+  if (num_dofs > 0 && num_dofs <= kAutoDenseMaxDofs)
+    return {BackendKind::GpuDense, std::to_string(num_dofs) + " DoFs <= " + std::to_string(kAutoDenseMaxDofs)};
+  return {BackendKind::GpuSparse, num_dofs > 0 ? std::to_string(num_dofs) + " DoFs > " +
+                                                     std::to_string(kAutoDenseMaxDofs)
+                                               : std::string("body size unknown")};
+}
+
+}  // namespace
+
+BackendKind parse_backend_kind(std::string_view name) {
+  for (const auto& [kind, text] : kNames)
+    if (text == name) return kind;
+  std::string valid;
+  for (const auto& entry : kNames) valid += (valid.empty() ? "" : ", ") + std::string(entry.second);
+  throw InvalidArgument("expected a backend name (" + valid + "), got '" + std::string(name) + "'");
+}
+
+std::string_view backend_kind_name(BackendKind kind) {
+  for (const auto& [k, text] : kNames)
+    if (k == kind) return text;
+  return "unknown";
+}
+
+std::unique_ptr<ComplianceBackend> make_backend(BackendKind kind, Index num_dofs) {
+  switch (kind) {
+    case BackendKind::CpuRef: return cpu::make_reference_backend();
+    case BackendKind::Cpu: return cpu::make_cholmod_backend();
+    case BackendKind::GpuSparse: return gpu::make_sparse_backend();
+    case BackendKind::GpuDense: return gpu::make_dense_backend();
+    case BackendKind::Auto: break;
+  }
+  const auto [chosen, why] = resolve_auto(num_dofs);
+  if (chosen == BackendKind::Cpu) {
+    static std::once_flag told;
+    std::call_once(told, [&why = why] { std::cerr << "softinv: backend auto: using cpu, " << why << "\n"; });
+  }
+  return make_backend(chosen, num_dofs);
+}
+
+std::vector<BackendInfo> list_backends() {
+  std::string why_no_gpu;
+  const bool gpu_usable = gpu::device_available(&why_no_gpu);
+  const std::string gpu_note = gpu_usable ? gpu::device_description() : why_no_gpu;
+  const std::string cholmod_note = "CHOLMOD " + std::to_string(CHOLMOD_MAIN_VERSION) + "." +
+                                   std::to_string(CHOLMOD_SUB_VERSION) + "." +
+                                   std::to_string(CHOLMOD_SUBSUB_VERSION) + " supernodal, METIS ordering";
+  const auto [auto_kind, auto_why] = resolve_auto(0);
+  return {
+      {"cpu-ref", true, true, "Eigen SimplicialLDLT, one solve per row (reference)"},
+      {"cpu", true, true, cholmod_note},
+      {"gpu-sparse", gpu::compiled(), gpu_usable, gpu_note},
+      {"gpu-dense", gpu::compiled(), gpu_usable, gpu_note},
+      {"auto", true, true,
+       std::string("picks ") + (auto_kind == BackendKind::Cpu ? "cpu: " + auto_why
+                                                              : "gpu-dense up to " + std::to_string(kAutoDenseMaxDofs) +
+                                                                    " DoFs, gpu-sparse above")},
+  };
+}
+
+}  // namespace softinv
