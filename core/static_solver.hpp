@@ -1,0 +1,29 @@
+#pragma once
+/// @file static_solver.hpp
+/// Static equilibrium f(x) + f_ext = 0 of one body: Newton's method on the exact tangent, with load stepping
+/// and a backtracking line search, for large deformations.
+
+#include "core/deformable_body.hpp"
+
+namespace softinv {
+
+struct StaticSettings {
+  int load_steps = 1;            ///< initial number of equal load increments (halved on failure, up to 64×)
+  int max_iterations = 50;       ///< Newton iterations per load step
+  double tolerance = 1e-10;      ///< on ‖r‖ / ‖f_ext‖ (relative force residual)
+  int max_line_search = 20;      ///< backtracking halvings
+};
+
+enum class StaticStatus { Converged, MaxIterations, SingularTangent };
+
+struct StaticResult {
+  StaticStatus status = StaticStatus::MaxIterations;
+  int load_steps = 0;        ///< increments actually used
+  int iterations = 0;        ///< Newton iterations over all increments
+  double residual = 0.0;     ///< final ‖r‖ / ‖f_ext‖
+};
+
+/// Moves body.x to static equilibrium under its external loads and gravity (body.v is set to zero).
+StaticResult solve_static(DeformableBody& body, const StaticSettings& settings = {});
+
+}  // namespace softinv

@@ -1,0 +1,131 @@
+#include "core/tet_element.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <cmath>
+
+namespace softinv {
+
+Lame lame_from_young_poisson(double young, double poisson) {
+  return {young * poisson / ((1.0 + poisson) * (1.0 - 2.0 * poisson)), young / (2.0 * (1.0 + poisson))};
+}
+
+TetRest make_tet_rest(const std::array<Vec3, 4>& X) {
+  TetRest rest;
+  Mat3 dm;
+  dm << X[1] - X[0], X[2] - X[0], X[3] - X[0];
+  rest.volume = dm.determinant() / 6.0;
+  rest.dm_inv = dm.inverse();
+  // ∇N₁..₃ are the rows of Dm⁻¹; ∇N₀ = −Σ.
+  for (int i = 0; i < 3; ++i) rest.grad[i + 1] = rest.dm_inv.row(i).transpose();
+  rest.grad[0] = -(rest.grad[1] + rest.grad[2] + rest.grad[3]);
+  return rest;
+}
+
+Mat3 deformation_gradient(const TetRest& rest, const std::array<Vec3, 4>& x) {
+  Mat3 ds;
+  ds << x[1] - x[0], x[2] - x[0], x[3] - x[0];
+  return ds * rest.dm_inv;
+}
+
+Mat3 polar_rotation(const Mat3& F, Eigen::Quaterniond& q, int max_iterations) {
+  // Müller, Bender, Chentanez, Macklin: "A robust method to extract the rotational part of deformations".
+  const double scale = F.norm();
+  if (!(scale > 0.0) || !std::isfinite(scale)) return q.toRotationMatrix();
+  const Mat3 A = F / scale;
+  for (int it = 0; it < max_iterations; ++it) {
+    const Mat3 R = q.toRotationMatrix();
+    const Vec3 omega_num = R.col(0).cross(A.col(0)) + R.col(1).cross(A.col(1)) + R.col(2).cross(A.col(2));
+    const double denom = std::abs(R.col(0).dot(A.col(0)) + R.col(1).dot(A.col(1)) + R.col(2).dot(A.col(2)));
+    const Vec3 omega = omega_num / (denom + 1e-12);
+    const double w = omega.norm();
+    if (w < 1e-14) break;
+    q = Eigen::Quaterniond(Eigen::AngleAxisd(w, omega / w)) * q;
+    q.normalize();
+  }
+  return q.toRotationMatrix();
+}
+
+namespace {
+
+/// Linear stress σ = λ tr(ε) I + 2μ ε of the displacement gradient H (ε = sym H).
+Mat3 linear_stress(const Mat3& H, const Lame& lame) {
+  const Mat3 eps = 0.5 * (H + H.transpose());
+  return lame.lambda * eps.trace() * Mat3::Identity() + 2.0 * lame.mu * eps;
+}
+
+Mat3 displacement_gradient(const TetRest& rest, const std::array<Vec3, 4>& u) {
+  Mat3 H = Mat3::Zero();
+  for (int i = 0; i < 4; ++i) H += u[i] * rest.grad[i].transpose();
+  return H;
+}
+
+Mat3 skew(const Vec3& w) {
+  Mat3 s;
+  s << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  return s;
+}
+
+}  // namespace
+
+double tet_force(const TetRest& rest, const std::array<Vec3, 4>& X, const std::array<Vec3, 4>& x, const Mat3& R,
+                 const Lame& lame, Vec12& f) {
+  std::array<Vec3, 4> u;
+  for (int i = 0; i < 4; ++i) u[i] = R.transpose() * x[i] - X[i];
+  const Mat3 H = displacement_gradient(rest, u);
+  const Mat3 sigma = linear_stress(H, lame);
+  for (int i = 0; i < 4; ++i) f.segment<3>(3 * i) = -rest.volume * (R * (sigma * rest.grad[i]));
+  const Mat3 eps = 0.5 * (H + H.transpose());
+  return 0.5 * rest.volume * (sigma.array() * eps.array()).sum();
+}
+
+Mat12 tet_linear_stiffness(const TetRest& rest, const Lame& lame) {
+  Mat12 K;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      const Vec3& gi = rest.grad[i];
+      const Vec3& gj = rest.grad[j];
+      K.block<3, 3>(3 * i, 3 * j) = rest.volume * (lame.lambda * gi * gj.transpose() + lame.mu * gj * gi.transpose() +
+                                                   lame.mu * gi.dot(gj) * Mat3::Identity());
+    }
+  }
+  return K;
+}
+
+Mat12 tet_corotated_stiffness(const TetRest& rest, const Mat3& R, const Lame& lame) {
+  Mat12 K = tet_linear_stiffness(rest, lame);
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) K.block<3, 3>(3 * i, 3 * j) = R * K.block<3, 3>(3 * i, 3 * j) * R.transpose();
+  }
+  return K;
+}
+
+Mat12 tet_exact_stiffness(const TetRest& rest, const std::array<Vec3, 4>& X, const std::array<Vec3, 4>& x,
+                          const Mat3& R, const Lame& lame) {
+  std::array<Vec3, 4> u;
+  for (int i = 0; i < 4; ++i) u[i] = R.transpose() * x[i] - X[i];
+  const Mat3 sigma = linear_stress(displacement_gradient(rest, u), lame);
+  const Mat3 F = deformation_gradient(rest, x);
+  const Mat3 S = R.transpose() * F;
+  const Mat3 G = S.trace() * Mat3::Identity() - S;  // (tr S · I − S) ω = axial(Rᵀ dF − dFᵀ R)
+  const Eigen::FullPivLU<Mat3> G_lu(G);
+  Mat12 K;
+  for (int k = 0; k < 12; ++k) {
+    std::array<Vec3, 4> dx{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+    dx[k / 3][k % 3] = 1.0;
+    const Mat3 dF = deformation_gradient(rest, dx);
+    const Mat3 A = R.transpose() * dF - dF.transpose() * R;
+    const Vec3 omega = G_lu.isInvertible() ? Vec3(G_lu.solve(Vec3(A(2, 1), A(0, 2), A(1, 0)))) : Vec3::Zero();
+    const Mat3 dR = R * skew(omega);
+    std::array<Vec3, 4> du;
+    for (int i = 0; i < 4; ++i) du[i] = dR.transpose() * x[i] + R.transpose() * dx[i];
+    const Mat3 dsigma = linear_stress(displacement_gradient(rest, du), lame);
+    for (int i = 0; i < 4; ++i) {
+      // f_i = −V R σ gᵢ  ⇒  K(:, k) = −df = V (dR σ + R dσ) gᵢ
+      K.block<3, 1>(3 * i, k) = rest.volume * (dR * sigma + R * dsigma) * rest.grad[i];
+    }
+  }
+  return K;
+}
+
+}  // namespace softinv
