@@ -17,7 +17,7 @@ function(softinv_add_test_suite folder)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
 endfunction()
 
-softinv_add_test_suite(core softinv::core)
+softinv_add_test_suite(core softinv::core softinv::cpu)
 softinv_add_test_suite(cpu softinv::cpu)
 softinv_add_test_suite(gpu softinv::cpu softinv::gpu)
 softinv_add_test_suite(solvers softinv::solvers)
