@@ -21,6 +21,12 @@ struct TetMesh {
   [[nodiscard]] Index num_dofs() const { return 3 * V.rows(); }
 };
 
+/// A triangle surface (an STL collision model, a boundary surface).
+struct TriangleMesh {
+  Eigen::MatrixX3d V;  ///< (#V × 3) vertex positions, mm
+  Eigen::MatrixX3i F;  ///< (#F × 3) vertex indices of each triangle, counter-clockwise seen from outside
+};
+
 /// A tetrahedron that cannot be simulated.
 struct BadTet {
   Index index;    ///< row in T
@@ -42,7 +48,8 @@ std::vector<BadTet> find_bad_tets(const Eigen::MatrixX3d& V, const Eigen::Matrix
 /// @param[in] what  a name for the mesh in the message (a file name, "trunk")
 void validate_mesh(const TetMesh& mesh, const std::string& what);
 
-/// Flips tetrahedra with negative volume (swaps two nodes); returns how many were flipped.
+/// Flips tetrahedra with negative volume (swaps two nodes); returns how many were flipped. When any is
+/// flipped, mesh.surface is recomputed with boundary_surface.
 Index orient_tets(TetMesh& mesh);
 
 /// Boundary faces (faces that belong to exactly one tetrahedron), oriented outward.
@@ -56,11 +63,12 @@ std::vector<Index> nodes_in_box(const Eigen::MatrixX3d& V, const Vec3& lo, const
 /// Indices of the nodes on the negative side of the plane n·x = d, within tol (n·x ≤ d + tol).
 std::vector<Index> nodes_below_plane(const Eigen::MatrixX3d& V, const Vec3& n, double d, double tol = 0.0);
 
-/// Quality of a tetrahedron in [0, 1]: 6√2 · volume / (rms edge length)³ (1 for a regular tet).
+/// Quality of a tetrahedron in [−1, 1]: 6√2 · signed volume / (rms edge length)³ (1 for a regular tet,
+/// 0 for a flat one, negative for an inverted one; 0 when all four points coincide).
 double tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
-/// Sum of node masses of a uniform-density mesh and the per-node lumped volume (a quarter of each
-/// adjacent tet), mm³.
+/// Per-node lumped volume (a quarter of the absolute volume of each adjacent tet), mm³: times a uniform
+/// density it gives the lumped node masses. @return (#V)
 Eigen::VectorXd lumped_node_volumes(const TetMesh& mesh);
 
 }  // namespace softinv
