@@ -8,5 +8,6 @@ namespace softinv::app {
 
 void add_static_command(CLI::App& app);    // cmd_static.cpp: softinv static
 void add_simulate_command(CLI::App& app);  // cmd_simulate.cpp: softinv simulate
+void add_mesh_generate_command(CLI::App& mesh);  // cmd_mesh_generate.cpp: softinv mesh generate
 
 }  // namespace softinv::app
