@@ -170,9 +170,9 @@ void CholmodBackend::check_pattern(const SparseMatrix& A) const {
 
 void CholmodBackend::factorize(const SparseMatrix& A) {
   const Stopwatch clock;
+  factorized_ = false;
   check_pattern(A);
   check_finite(A, "cpu factorize");
-  factorized_ = false;
   cholmod_sparse view = sparse_view(A);
   cholmod_factorize(&view, L_, common_.get());
   common_.check("cholmod_factorize");

@@ -62,13 +62,13 @@ class CpuRefBackend final : public ComplianceBackend {
 
 void CpuRefBackend::factorize(const SparseMatrix& A) {
   const Stopwatch clock;
+  factorized_ = false;
   if (!analyzed_) throw InvalidArgument("cpu-ref factorize: expected analyze() first, got no analysed pattern");
   check_square(A, "cpu-ref factorize");
   if (A.rows() != n_)
     throw InvalidArgument("cpu-ref factorize: expected A of size " + std::to_string(n_) + " (the analysed one), got " +
                           std::to_string(A.rows()));
   check_finite(A, "cpu-ref factorize");
-  factorized_ = false;
   ldlt_.factorize(A);
   if (ldlt_.info() != Eigen::Success)
     throw NumericalError("cpu-ref factorize: A is singular (SimplicialLDLT failed)");
