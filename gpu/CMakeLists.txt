@@ -5,8 +5,10 @@ if(SOFTINV_HAVE_CUDA)
   add_library(softinv_gpu ${SOFTINV_GPU_SOURCES})
   target_link_libraries(softinv_gpu
     PUBLIC softinv::core
-    PRIVATE CUDA::cudart CUDA::cusparse CUDA::cublas CUDA::cusolver softinv::suitesparse)
-  set_target_properties(softinv_gpu PROPERTIES CUDA_SEPARABLE_COMPILATION OFF CUDA_RUNTIME_LIBRARY Shared)
+    PRIVATE CUDA::cudart CUDA::cusparse CUDA::cublas CUDA::cusolver softinv::suitesparse softinv::warnings)
+  # CMake 3.25 knows no C++20 flag for nvcc: the kernels (gpu/*.cu) are C++17, the host files C++20.
+  set_target_properties(softinv_gpu PROPERTIES CUDA_SEPARABLE_COMPILATION OFF CUDA_RUNTIME_LIBRARY Shared
+    CUDA_STANDARD 17 CUDA_STANDARD_REQUIRED ON)
   target_compile_definitions(softinv_gpu PUBLIC SOFTINV_HAVE_CUDA=1)
 else()
   add_library(softinv_gpu ${CMAKE_CURRENT_SOURCE_DIR}/stub.cpp)

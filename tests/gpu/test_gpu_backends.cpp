@@ -1,0 +1,206 @@
+/// @file test_gpu_backends.cpp
+/// gpu-sparse and gpu-dense against cpu-ref, W's invariants, factor reuse, and bad input. Every test that
+/// needs a device skips where none is found (this is the case in CI); the no-device path is tested there.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/errors.hpp"
+#include "core/gpu_backends.hpp"
+#include "tests/gpu/gpu_test_support.hpp"
+
+namespace softinv::gpu_test {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+/// Equivalence to cpu-ref: two different Cholesky factorisations (orderings, supernodes vs. simplicial LDLᵀ)
+/// agree to about cond(A)·eps; the system matrices here have cond(A) up to ~1e5, so 4e6·eps ≈ 8.9e-10 leaves
+/// room and stays under the bound of 1e-9 on W.
+constexpr double kEquivalenceTol = 4.0e6 * kEps;
+/// W = Yᵀ Y is PSD: its smallest eigenvalue may be negative only by rounding, ~m·eps·‖W‖ (m ≤ 128 here).
+constexpr double kPsdTol = 1.0e3 * kEps;
+/// A refactorisation of the same matrix on the same backend repeats the same operations: results agree to a
+/// few ulps (cuSPARSE / cuBLAS kernels may reorder reductions between calls).
+constexpr double kReuseTol = 1.0e3 * kEps;
+
+constexpr Index kRows = 60;  // m > 32: the SpSM block is padded to 64 columns
+
+#define SOFTINV_SKIP_WITHOUT_DEVICE()                         \
+  do {                                                        \
+    std::string why;                                          \
+    if (!gpu::device_available(&why)) GTEST_SKIP() << why;    \
+  } while (false)
+
+std::unique_ptr<ComplianceBackend> make_gpu(BackendKind kind) {
+  return kind == BackendKind::GpuSparse ? gpu::make_sparse_backend() : gpu::make_dense_backend();
+}
+
+/// The test bodies: the shared meshes found, and two generated boxes.
+std::vector<Body> bodies() {
+  std::vector<Body> all;
+  for (const char* name : {"trunk", "wheel", "bar"})
+    if (auto body = shared_body(name)) all.push_back(std::move(*body));
+  all.push_back(box_body(8, 3, 3, 5.0));
+  all.push_back(box_body(12, 5, 4, 4.0));
+  return all;
+}
+
+SparseRowMatrix rows_for(const Body& body, Index m, std::uint64_t seed) {
+  return random_rows(body.mesh, m, seed, body.fixed);
+}
+
+void expect_equivalent_to_reference(BackendKind kind) {
+  const std::vector<Body> all = bodies();
+  ASSERT_GE(all.size(), 2U);
+  std::uint64_t seed = 11;
+  for (const Body& body : all) {
+    SCOPED_TRACE(body.name + ", " + std::to_string(body.A.rows()) + " DoFs");
+    const SparseRowMatrix H = rows_for(body, kRows, ++seed);
+    auto reference = make_backend(BackendKind::CpuRef);
+    auto backend = make_gpu(kind);
+    reference->analyze(body.A);
+    backend->analyze(body.A);
+    const Result expected = run_step(*reference, body.A, H, static_cast<unsigned>(seed));
+    const Result got = run_step(*backend, body.A, H, static_cast<unsigned>(seed));
+    ASSERT_EQ(got.W.rows(), kRows);
+    ASSERT_EQ(got.W.cols(), kRows);
+    EXPECT_LT(relative_error(got.W, expected.W), kEquivalenceTol);
+    EXPECT_LT(relative_error(got.free_motion, expected.free_motion), kEquivalenceTol);
+    EXPECT_LT(relative_error(got.correction, expected.correction), kEquivalenceTol);
+  }
+}
+
+TEST(GpuBackends, SparseIsEquivalentToReference) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  expect_equivalent_to_reference(BackendKind::GpuSparse);
+}
+
+TEST(GpuBackends, DenseIsEquivalentToReference) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  expect_equivalent_to_reference(BackendKind::GpuDense);
+}
+
+TEST(GpuBackends, ComplianceIsSymmetricPositiveSemidefinite) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  const Body body = box_body(10, 4, 4, 4.0);
+  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+    SCOPED_TRACE(std::string(backend_kind_name(kind)));
+    auto backend = make_gpu(kind);
+    backend->analyze(body.A);
+    // 100 rows on 75 nodes' worth of effectors and contacts: rank-deficient W is allowed, negative is not.
+    const Result r = run_step(*backend, body.A, rows_for(body, 100, 5), 5);
+    EXPECT_EQ((r.W - r.W.transpose()).norm(), 0.0);  // both triangles come from one SYRK triangle
+    const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(r.W).eigenvalues();
+    EXPECT_GE(eig.minCoeff(), -kPsdTol * eig.cwiseAbs().maxCoeff());
+    EXPECT_GT(eig.maxCoeff(), 0.0);
+  }
+}
+
+/// Several steps on one analysis: new values (another Young's modulus, same pattern) and a changing number of
+/// rows (40, 70, 40: the padded SpSM block goes 64 → 96 → 64) give what a fresh backend gives.
+TEST(GpuBackends, FactorReuseAcrossStepsMatchesFreshBackend) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  const Body body = box_body(10, 4, 3, 4.0);
+  RestSystemParams stiffer;
+  stiffer.young = 2000.0;
+  const SparseMatrix A2 = rest_system_matrix(body.mesh, stiffer, body.fixed);
+  ASSERT_EQ(A2.nonZeros(), body.A.nonZeros());
+  const SparseMatrix* steps[] = {&body.A, &A2, &body.A};
+  const Index rows[] = {40, 70, 40};
+  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+    SCOPED_TRACE(std::string(backend_kind_name(kind)));
+    auto reused = make_gpu(kind);
+    reused->analyze(body.A);
+    for (int step = 0; step < 3; ++step) {
+      SCOPED_TRACE("step " + std::to_string(step));
+      const SparseRowMatrix H = rows_for(body, rows[step], 100 + static_cast<std::uint64_t>(step));
+      auto fresh = make_gpu(kind);
+      fresh->analyze(*steps[step]);
+      const Result expected = run_step(*fresh, *steps[step], H, 3);
+      const Result got = run_step(*reused, *steps[step], H, 3);
+      EXPECT_LT(relative_error(got.W, expected.W), kReuseTol);
+      EXPECT_LT(relative_error(got.free_motion, expected.free_motion), kReuseTol);
+      EXPECT_LT(relative_error(got.correction, expected.correction), kReuseTol);
+    }
+  }
+}
+
+TEST(GpuBackends, NoRowsGiveEmptyCompliance) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  const Body body = box_body(4, 2, 2, 5.0);
+  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+    auto backend = make_gpu(kind);
+    backend->analyze(body.A);
+    backend->factorize(body.A);
+    Eigen::MatrixXd W = Eigen::MatrixXd::Ones(3, 3);
+    backend->compliance(SparseRowMatrix(0, body.A.rows()), W);
+    EXPECT_EQ(W.size(), 0);
+  }
+}
+
+TEST(GpuBackends, IndefiniteMatrixThrowsNumericalError) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  const Body body = box_body(4, 2, 2, 5.0);
+  const SparseMatrix negated = -body.A;
+  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+    auto backend = make_gpu(kind);
+    backend->analyze(negated);
+    EXPECT_THROW(backend->factorize(negated), NumericalError) << backend_kind_name(kind);
+  }
+}
+
+TEST(GpuBackends, NonFiniteMatrixThrowsNumericalError) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  const Body body = box_body(4, 2, 2, 5.0);
+  SparseMatrix bad = body.A;
+  bad.valuePtr()[bad.nonZeros() / 2] = std::numeric_limits<double>::quiet_NaN();
+  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+    auto backend = make_gpu(kind);
+    backend->analyze(bad);
+    EXPECT_THROW(backend->factorize(bad), NumericalError) << backend_kind_name(kind);
+  }
+}
+
+TEST(GpuBackends, BadArgumentsThrowInvalidArgument) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  const Body body = box_body(4, 2, 2, 5.0);
+  const Index n = body.A.rows();
+  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+    SCOPED_TRACE(std::string(backend_kind_name(kind)));
+    auto backend = make_gpu(kind);
+    EXPECT_THROW(backend->factorize(body.A), InvalidArgument);  // before analyze
+    EXPECT_THROW(backend->analyze(SparseMatrix(3, 4)), InvalidArgument);
+    backend->analyze(body.A);
+    Eigen::VectorXd x;
+    EXPECT_THROW(backend->solve(Eigen::VectorXd::Ones(n), x), InvalidArgument);  // before factorize
+    backend->factorize(body.A);
+    EXPECT_THROW(backend->solve(Eigen::VectorXd::Ones(n + 1), x), InvalidArgument);
+    Eigen::MatrixXd W;
+    EXPECT_THROW(backend->compliance(SparseRowMatrix(5, n + 3), W), InvalidArgument);
+    EXPECT_THROW(backend->correct(rows_for(body, 6, 1), Eigen::VectorXd::Ones(5), x), InvalidArgument);
+    const SparseMatrix other = box_body(5, 2, 2, 5.0).A;
+    EXPECT_THROW(backend->factorize(other), InvalidArgument);  // not the analysed pattern
+  }
+}
+
+TEST(GpuBackends, DeviceQueriesAgree) {
+  EXPECT_TRUE(gpu::compiled());
+  std::string why;
+  const bool available = gpu::device_available(&why);
+  EXPECT_FALSE(gpu::device_description().empty());
+  if (available) {
+    EXPECT_NO_THROW(gpu::make_sparse_backend());
+  } else {
+    EXPECT_FALSE(why.empty());
+    EXPECT_THROW(gpu::make_sparse_backend(), NoDeviceError);
+    EXPECT_THROW(gpu::make_dense_backend(), NoDeviceError);
+  }
+}
+
+}  // namespace
+}  // namespace softinv::gpu_test
