@@ -35,6 +35,7 @@ bool newton(DeformableBody& body, double load, double scale, const StaticSetting
     if (ldlt.info() != Eigen::Success) return false;
     const Eigen::VectorXd dx = ldlt.solve(r);
     if (!dx.allFinite()) return false;
+    if (dx.norm() <= s.step_tolerance * (body.x.norm() + 1.0)) return true;
     double alpha = 1.0;
     Eigen::VectorXd trial_r;
     for (int ls = 0; ls < s.max_line_search; ++ls, alpha *= 0.5) {

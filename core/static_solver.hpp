@@ -10,7 +10,9 @@ namespace softinv {
 struct StaticSettings {
   int load_steps = 1;            ///< initial number of equal load increments (halved on failure, up to 64×)
   int max_iterations = 50;       ///< Newton iterations per load step
-  double tolerance = 1e-10;      ///< on ‖r‖ / ‖f_ext‖ (relative force residual)
+  double tolerance = 1e-8;       ///< on ‖r‖ / ‖f_ext‖ (relative force residual)
+  /// Also converged when a Newton step is below this fraction of ‖x‖ (the round-off floor of f(x)).
+  double step_tolerance = 1e-13;
   int max_line_search = 20;      ///< backtracking halvings
 };
 

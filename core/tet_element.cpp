@@ -1,6 +1,7 @@
 #include "core/tet_element.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
 
@@ -41,6 +42,18 @@ Mat3 polar_rotation(const Mat3& F, Eigen::Quaterniond& q, int max_iterations) {
     const double w = omega.norm();
     if (w < 1e-14) break;
     q = Eigen::Quaterniond(Eigen::AngleAxisd(w, omega / w)) * q;
+    q.normalize();
+  }
+  // Newton polish on skew(Rᵀ F) = 0: R ← R exp([ω]×), (tr S · I − S) ω = axial(S − Sᵀ); quadratic.
+  for (int it = 0; it < 4; ++it) {
+    const Mat3 S = q.toRotationMatrix().transpose() * A;
+    const Vec3 rhs(S(2, 1) - S(1, 2), S(0, 2) - S(2, 0), S(1, 0) - S(0, 1));
+    const Mat3 G = S.trace() * Mat3::Identity() - S;
+    const Eigen::LLT<Mat3> llt(G);
+    if (llt.info() != Eigen::Success || rhs.norm() < 1e-15) break;
+    const Vec3 w = llt.solve(rhs);
+    if (!(w.norm() < 0.5)) break;  // only near the solution (inverted elements keep Müller's estimate)
+    q = q * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? Vec3(w / w.norm()) : Vec3::UnitX()));
     q.normalize();
   }
   return q.toRotationMatrix();

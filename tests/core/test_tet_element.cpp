@@ -1,0 +1,198 @@
+/// Element-level invariants and derivative checks of the co-rotational and linear tetrahedra.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "core/tet_element.hpp"
+
+namespace softinv {
+namespace {
+
+constexpr double kE = 500.0;
+constexpr double kNu = 0.3;
+
+std::array<Vec3, 4> regular_tet() {
+  return {Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(5, 8.66, 0), Vec3(5, 2.89, 8.16)};
+}
+
+/// A random tet; `flatness` < 1 squashes the fourth node toward the base (badly shaped, still positive).
+std::array<Vec3, 4> random_tet(std::mt19937& rng, double flatness) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (;;) {
+    std::array<Vec3, 4> X;
+    for (auto& p : X) p = 10.0 * Vec3(u(rng), u(rng), u(rng));
+    X[3] = X[0] + (X[3] - X[0]) * flatness;
+    Mat3 dm;
+    dm << X[1] - X[0], X[2] - X[0], X[3] - X[0];
+    if (dm.determinant() > 1e-2 * std::pow(flatness, 1.0) * 100.0) return X;
+  }
+}
+
+Mat3 random_rotation(std::mt19937& rng) {
+  std::normal_distribution<double> n;
+  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+}
+
+std::array<Vec3, 4> deform(const std::array<Vec3, 4>& X, std::mt19937& rng, double amplitude) {
+  std::uniform_real_distribution<double> u(-amplitude, amplitude);
+  const Mat3 Q = random_rotation(rng);
+  std::array<Vec3, 4> x;
+  for (int i = 0; i < 4; ++i) x[i] = Q * X[i] + Vec3(u(rng), u(rng), u(rng)) + Vec3(3, -2, 1);
+  return x;
+}
+
+double energy_at(const TetRest& rest, const std::array<Vec3, 4>& X, const std::array<Vec3, 4>& x, bool corotational) {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  const Mat3 R = corotational ? polar_rotation(deformation_gradient(rest, x), q, 100) : Mat3::Identity();
+  Vec12 f;
+  return tet_force(rest, X, x, R, lame_from_young_poisson(kE, kNu), f);
+}
+
+Vec12 force_at(const TetRest& rest, const std::array<Vec3, 4>& X, const std::array<Vec3, 4>& x, bool corotational) {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  const Mat3 R = corotational ? polar_rotation(deformation_gradient(rest, x), q, 100) : Mat3::Identity();
+  Vec12 f;
+  tet_force(rest, X, x, R, lame_from_young_poisson(kE, kNu), f);
+  return f;
+}
+
+std::array<Vec3, 4> perturbed(std::array<Vec3, 4> x, int k, double h) {
+  x[k / 3][k % 3] += h;
+  return x;
+}
+
+struct Shape {
+  double flatness;
+  const char* name;
+};
+
+class TetDerivatives : public ::testing::TestWithParam<Shape> {};
+
+TEST_P(TetDerivatives, ForceIsMinusEnergyGradient) {
+  std::mt19937 rng(42);
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto X = random_tet(rng, GetParam().flatness);
+    const TetRest rest = make_tet_rest(X);
+    const auto x = deform(X, rng, 1.0);
+    for (bool corot : {false, true}) {
+      const Vec12 f = force_at(rest, X, x, corot);
+      const double h = 1e-5;  // central differences: O(h²) truncation, O(eps·E/h) round-off
+      for (int k = 0; k < 12; ++k) {
+        const double fd =
+            -(energy_at(rest, X, perturbed(x, k, h), corot) - energy_at(rest, X, perturbed(x, k, -h), corot)) / (2 * h);
+        // relative to the force scale: truncation ~1e-8 relative, round-off ~1e-9 of |f|·(|x|/h)·eps.
+        EXPECT_NEAR(f[k], fd, 1e-6 * (f.norm() + 1e-12)) << GetParam().name << " trial " << trial << " dof " << k;
+      }
+    }
+  }
+}
+
+TEST_P(TetDerivatives, ExactStiffnessIsMinusForceJacobian) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto X = random_tet(rng, GetParam().flatness);
+    const TetRest rest = make_tet_rest(X);
+    const auto x = deform(X, rng, 1.5);
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    const Mat3 R = polar_rotation(deformation_gradient(rest, x), q, 100);
+    const Mat12 K = tet_exact_stiffness(rest, X, x, R, lame_from_young_poisson(kE, kNu));
+    const double h = 1e-6;
+    Mat12 fd;
+    for (int k = 0; k < 12; ++k) {
+      fd.col(k) = -(force_at(rest, X, perturbed(x, k, h), true) - force_at(rest, X, perturbed(x, k, -h), true)) / (2 * h);
+    }
+    // central differences of a smooth force: error O(h²·|f'''|) + O(eps·|f|/h), both ≲ 1e-7 relative.
+    EXPECT_LT((K - fd).norm(), 1e-6 * K.norm()) << GetParam().name << " trial " << trial;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, TetDerivatives,
+                         ::testing::Values(Shape{1.0, "well-shaped"}, Shape{0.05, "flat (sliver)"}),
+                         [](const auto& info) { return info.param.flatness == 1.0 ? "Well" : "Sliver"; });
+
+TEST(TetElement, RigidMotionOfDeformedTetKeepsEnergyAndRotatesForces) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto X = random_tet(rng, 1.0);
+    const TetRest rest = make_tet_rest(X);
+    const auto x = deform(X, rng, 1.0);
+    const Mat3 Q = random_rotation(rng);
+    const Vec3 t(5, -7, 11);
+    std::array<Vec3, 4> y;
+    for (int i = 0; i < 4; ++i) y[i] = Q * x[i] + t;
+    const double e0 = energy_at(rest, X, x, true);
+    EXPECT_NEAR(energy_at(rest, X, y, true), e0, 1e-10 * e0);
+    const Vec12 fx = force_at(rest, X, x, true);
+    const Vec12 fy = force_at(rest, X, y, true);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_LT((fy.segment<3>(3 * i) - Q * fx.segment<3>(3 * i)).norm(), 1e-9 * fx.norm());
+    }
+    // Internal forces of one element sum to zero (translation invariance) and carry no net torque.
+    Vec3 net = Vec3::Zero();
+    Vec3 torque = Vec3::Zero();
+    for (int i = 0; i < 4; ++i) {
+      net += fx.segment<3>(3 * i);
+      torque += x[i].cross(fx.segment<3>(3 * i));
+    }
+    EXPECT_LT(net.norm(), 1e-11 * fx.norm() * 10);
+    EXPECT_LT(torque.norm(), 1e-9 * fx.norm() * 20.0);
+  }
+}
+
+TEST(TetElement, RigidlyRotatedRestHasZeroForceAndSofaTangentIsExact) {
+  std::mt19937 rng(11);
+  const auto X = regular_tet();
+  const TetRest rest = make_tet_rest(X);
+  const Mat3 Q = random_rotation(rng);
+  std::array<Vec3, 4> x;
+  for (int i = 0; i < 4; ++i) x[i] = Q * X[i] + Vec3(1, 2, 3);
+  const Vec12 f = force_at(rest, X, x, true);
+  EXPECT_LT(f.norm(), 1e-9 * kE);
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  const Mat3 R = polar_rotation(deformation_gradient(rest, x), q, 100);
+  EXPECT_LT((R - Q).norm(), 1e-12);
+  const Lame lame = lame_from_young_poisson(kE, kNu);
+  const Mat12 K_exact = tet_exact_stiffness(rest, X, x, R, lame);
+  const Mat12 K_sofa = tet_corotated_stiffness(rest, R, lame);
+  EXPECT_LT((K_exact - K_sofa).norm(), 1e-10 * K_sofa.norm());
+}
+
+TEST(TetElement, LinearStiffnessAnnihilatesRigidModesAndIsPsd) {
+  const auto X = regular_tet();
+  const TetRest rest = make_tet_rest(X);
+  const Mat12 K = tet_linear_stiffness(rest, lame_from_young_poisson(kE, kNu));
+  EXPECT_LT((K - K.transpose()).norm(), 1e-12 * K.norm());
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec12 translation = Vec12::Zero();
+    Vec12 rotation;
+    for (int i = 0; i < 4; ++i) {
+      translation[3 * i + axis] = 1.0;
+      rotation.segment<3>(3 * i) = Vec3::Unit(axis).cross(X[i]);
+    }
+    EXPECT_LT((K * translation).norm(), 1e-10 * K.norm());
+    EXPECT_LT((K * rotation).norm(), 1e-10 * K.norm() * 10.0);
+  }
+  Eigen::SelfAdjointEigenSolver<Mat12> eig(K);
+  EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-10 * K.norm());
+  // exactly six zero eigenvalues (the rigid modes), six positive ones
+  EXPECT_GT(eig.eigenvalues()[6], 1e-6 * K.norm());
+}
+
+TEST(TetElement, PolarRotationOfInvertedTetIsStillARotation) {
+  const auto X = regular_tet();
+  const TetRest rest = make_tet_rest(X);
+  auto x = X;
+  x[3].z() = -x[3].z();  // inverted
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  const Mat3 R = polar_rotation(deformation_gradient(rest, x), q, 100);
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+  EXPECT_LT((R.transpose() * R - Mat3::Identity()).norm(), 1e-12);
+  Vec12 f;
+  tet_force(rest, X, x, R, lame_from_young_poisson(kE, kNu), f);
+  EXPECT_TRUE(f.allFinite());
+}
+
+}  // namespace
+}  // namespace softinv
