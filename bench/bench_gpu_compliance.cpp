@@ -1,0 +1,124 @@
+/// @file bench_gpu_compliance.cpp
+/// Factor + W per step for every backend on the same scenes, so that GPU and CPU timings come from one run
+/// on one machine:
+///   - TrunkAndCup: the trunk (shared trunk.vtk, 2127 DoFs; a box of the same size without it) and a
+///     cup-sized box (3675 DoFs), 50 random rows each: about 5,800 DoFs in two bodies, 100 rows;
+///   - Box6k: one body of 6,000 DoFs, 100 rows (the size of the dense PyTorch measurements of the issue);
+///   - Box60k: one body of 60,858 DoFs, 100 rows (gpu-dense is left out: 30 GB dense, seconds per step).
+/// Each iteration is one step: factorize + compliance for each body. Counters: the backends' own phase
+/// timings (ms, device synchronised), averaged over the iterations.
+/// Run: bench_gpu_compliance --benchmark_format=json --benchmark_out=gpu.json
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/compliance_backend.hpp"
+#include "core/gpu_backends.hpp"
+#include "tests/gpu/gpu_test_support.hpp"  // the bodies of the GPU tests (structured boxes, shared meshes)
+
+namespace {
+
+using softinv::BackendKind;
+using softinv::Index;
+using softinv::gpu_test::Body;
+
+/// A scene: its bodies and each body's rows.
+struct Scene {
+  std::vector<Body> bodies;
+  std::vector<softinv::SparseRowMatrix> rows;
+};
+
+Scene make_scene(const std::string& name) {
+  Scene scene;
+  if (name == "TrunkAndCup") {
+    auto trunk = softinv::gpu_test::shared_body("trunk");
+    scene.bodies.push_back(trunk ? std::move(*trunk) : softinv::gpu_test::box_body(22, 4, 4, 8.0));
+    scene.bodies.push_back(softinv::gpu_test::box_body(24, 6, 6, 2.0));
+  } else if (name == "Box6k") {
+    scene.bodies.push_back(softinv::gpu_test::box_body(19, 9, 9, 2.0));
+  } else {
+    scene.bodies.push_back(softinv::gpu_test::box_body(45, 20, 20, 2.0));
+  }
+  const Index rows_per_body = 100 / static_cast<Index>(scene.bodies.size());
+  std::uint64_t seed = 1;
+  for (const Body& body : scene.bodies)
+    scene.rows.push_back(softinv::random_rows(body.mesh, rows_per_body, seed++, body.fixed));
+  return scene;
+}
+
+/// Scenes are built once (assembly of the 60k body takes seconds).
+const Scene& scene(const std::string& name) {
+  static std::map<std::string, Scene> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) it = cache.emplace(name, make_scene(name)).first;
+  return it->second;
+}
+
+void bench_step(benchmark::State& state, const std::string& scene_name, BackendKind kind) {
+  std::string why;
+  if ((kind == BackendKind::GpuSparse || kind == BackendKind::GpuDense) && !softinv::gpu::device_available(&why)) {
+    state.SkipWithError(("no device: " + why).c_str());
+    return;
+  }
+  const Scene& s = scene(scene_name);
+  std::vector<std::unique_ptr<softinv::ComplianceBackend>> backends;
+  Index dofs = 0;
+  for (const Body& body : s.bodies) {
+    backends.push_back(softinv::make_backend(kind, body.A.rows()));
+    backends.back()->analyze(body.A);
+    backends.back()->factorize(body.A);  // warm-up: first-call set-up (SpSM analysis, handles) stays out
+    dofs += body.A.rows();
+  }
+  Eigen::MatrixXd W;
+  double factorize_ms = 0.0;
+  double compliance_ms = 0.0;
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < backends.size(); ++b) {
+      backends[b]->factorize(s.bodies[b].A);
+      backends[b]->compliance(s.rows[b], W);
+      benchmark::DoNotOptimize(W.data());
+      factorize_ms += backends[b]->timings().factorize_ms;
+      compliance_ms += backends[b]->timings().compliance_ms;
+    }
+  }
+  const auto iterations = static_cast<double>(state.iterations());
+  state.counters["dofs"] = static_cast<double>(dofs);
+  state.counters["bodies"] = static_cast<double>(s.bodies.size());
+  state.counters["factorize_ms"] = factorize_ms / iterations;
+  state.counters["compliance_ms"] = compliance_ms / iterations;
+  state.SetLabel(softinv::gpu::device_description());
+}
+
+void register_all() {
+  const BackendKind all[] = {BackendKind::CpuRef, BackendKind::Cpu, BackendKind::GpuSparse, BackendKind::GpuDense};
+  for (const char* scene_name : {"TrunkAndCup", "Box6k", "Box60k"}) {
+    const bool large = std::string(scene_name) == "Box60k";
+    for (const BackendKind kind : all) {
+      if (large && kind == BackendKind::GpuDense) continue;
+      const std::string name = std::string("Step/") + scene_name + "/" + std::string(softinv::backend_kind_name(kind));
+      auto* b = benchmark::RegisterBenchmark(name.c_str(), [scene_name, kind](benchmark::State& state) {
+        bench_step(state, scene_name, kind);
+      });
+      b->Unit(benchmark::kMillisecond)->UseRealTime();
+      if (large) {
+        b->Iterations(kind == BackendKind::CpuRef ? 1 : 5);
+      } else {
+        b->MinTime(kind == BackendKind::CpuRef ? 0.2 : 0.5);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  register_all();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
