@@ -8,6 +8,8 @@ namespace softinv::app {
 
 void add_static_command(CLI::App& app);    // cmd_static.cpp: softinv static
 void add_simulate_command(CLI::App& app);  // cmd_simulate.cpp: softinv simulate
+/// cmd_mesh.cpp: softinv mesh (with `mesh info`); returns the `mesh` subcommand for further subcommands.
+CLI::App& add_mesh_command(CLI::App& app);
 void add_mesh_generate_command(CLI::App& mesh);  // cmd_mesh_generate.cpp: softinv mesh generate
 
 }  // namespace softinv::app

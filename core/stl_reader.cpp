@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/errors.hpp"
 #include "core/parse_cursor.hpp"
 
 namespace softinv {
@@ -112,9 +113,9 @@ TriangleMesh parse_stl(std::string_view bytes, const std::string& file) {
     if (bytes.size() - kHeaderBytes - 4 == static_cast<std::uint64_t>(count) * kTriangleBytes)
       return parse_binary(bytes, file, count);
     if (bytes.substr(0, 5) != "solid")
-      header.fail("binary STL header says " + std::to_string(count) + " triangles (" +
+      throw ParseError(file, kHeaderBytes, "(byte offset) binary STL header says " + std::to_string(count) + " triangles (" +
                   std::to_string(kHeaderBytes + 4 + std::uint64_t{count} * kTriangleBytes) + " bytes), file has " +
-                  std::to_string(bytes.size()) + " bytes");
+                  std::to_string(bytes.size()) + " bytes, and it does not start with 'solid' (ASCII STL)");
   }
   return parse_ascii(bytes, file);
 }

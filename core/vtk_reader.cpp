@@ -216,7 +216,12 @@ void read_cell_types(VtkStream& in, VtkContent& c) {
   const VtkType int32{4, true, true};
   in.begin(static_cast<std::uint64_t>(n), int32, "CELL_TYPES");
   std::vector<int> types(static_cast<std::size_t>(n));
-  for (int& type : types) type = static_cast<int>(in.integer(int32, "cell type", 0, kMaxIndex));
+  for (std::size_t i = 0; i < types.size(); ++i) {
+    types[i] = static_cast<int>(in.integer(int32, "cell type", 0, kMaxIndex));
+    const int nodes = c.cell_offsets[i + 1] - c.cell_offsets[i];
+    if (types[i] == kVtkTetra && nodes != 4)
+      t.fail("cell " + std::to_string(i) + ": a tetrahedron (type 10) needs 4 nodes, got " + std::to_string(nodes));
+  }
   in.end();
   c.cell_types = std::move(types);
 }
@@ -310,10 +315,7 @@ TetMesh assemble(VtkContent& c, TextCursor& t) {
   const std::size_t num_cells = c.cells_seen ? c.cell_offsets.size() - 1 : 0;
   for (std::size_t i = 0; i < num_cells; ++i) {
     if ((*c.cell_types)[i] != kVtkTetra) continue;
-    const int begin = c.cell_offsets[i], end = c.cell_offsets[i + 1];
-    if (end - begin != 4)
-      t.fail("cell " + std::to_string(i) + ": a tetrahedron (type 10) needs 4 nodes, got " + std::to_string(end - begin));
-    for (int j = begin; j < end; ++j) {
+    for (int j = c.cell_offsets[i]; j < c.cell_offsets[i + 1]; ++j) {  // 4 nodes, checked with the types
       if (c.cell_nodes[j] >= num_points)
         t.fail("cell " + std::to_string(i) + ": node index " + std::to_string(c.cell_nodes[j]) +
                " out of range, expected < " + std::to_string(num_points));
