@@ -78,7 +78,7 @@ std::vector<BackendInfo> list_backends() {
   const std::string gpu_note = gpu_usable ? gpu::device_description() : why_no_gpu;
   const std::string cholmod_note = "CHOLMOD " + std::to_string(CHOLMOD_MAIN_VERSION) + "." +
                                    std::to_string(CHOLMOD_SUB_VERSION) + "." +
-                                   std::to_string(CHOLMOD_SUBSUB_VERSION) + " supernodal, METIS ordering";
+                                   std::to_string(CHOLMOD_SUBSUB_VERSION) + " supernodal (AMD or METIS, the smaller factor), reach-restricted blocked solve";
   const auto [auto_kind, auto_why] = resolve_auto(0);
   return {
       {"cpu-ref", true, true, "Eigen SimplicialLDLT, one solve per row (reference)"},

@@ -12,15 +12,11 @@
 #include "core/errors.hpp"
 #include "cpu/backend_checks.hpp"
 #include "cpu/stopwatch.hpp"
-
-extern "C" void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
-                       const double* a, const int* lda, const double* beta, double* c, const int* ldc);
+#include "cpu/supernodal_compliance.hpp"
 
 namespace softinv::cpu {
 
 namespace {
-
-constexpr Index kMinBlockColumns = 8;  // fewer columns per thread are not worth a parallel block
 
 /// A cholmod_common that is started and finished with its owner.
 class Common {
@@ -29,8 +25,14 @@ class Common {
     cholmod_start(&c_);
     c_.print = 0;  // errors become exceptions, not stderr lines
     c_.supernodal = CHOLMOD_SUPERNODAL;
-    c_.nmethods = 1;
-    c_.method[0].ordering = ordering == CholmodOrdering::Metis ? CHOLMOD_METIS : CHOLMOD_AMD;
+    if (ordering == CholmodOrdering::Best) {  // both, keeping the one with the smaller factor
+      c_.nmethods = 2;
+      c_.method[0].ordering = CHOLMOD_AMD;
+      c_.method[1].ordering = CHOLMOD_METIS;
+    } else {
+      c_.nmethods = 1;
+      c_.method[0].ordering = ordering == CholmodOrdering::Metis ? CHOLMOD_METIS : CHOLMOD_AMD;
+    }
     c_.postorder = 1;
   }
   ~Common() { cholmod_finish(&c_); }
@@ -96,10 +98,10 @@ struct SolveWorkspace {
 
 class CholmodBackend final : public ComplianceBackend {
  public:
-  explicit CholmodBackend(const CholmodOptions& options) : options_(options), common_(options.ordering) {
-    const int threads = options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
-    for (int t = 0; t < threads; ++t) workspaces_.push_back(std::make_unique<SolveWorkspace>(options.ordering));
-  }
+  explicit CholmodBackend(const CholmodOptions& options)
+      : threads_(options.num_threads > 0 ? options.num_threads : omp_get_max_threads()),
+        common_(options.ordering),
+        workspace_(options.ordering) {}
   ~CholmodBackend() override { cholmod_free_factor(&L_, common_.get()); }
   CholmodBackend(const CholmodBackend&) = delete;
   CholmodBackend& operator=(const CholmodBackend&) = delete;
@@ -119,20 +121,15 @@ class CholmodBackend final : public ComplianceBackend {
   }
   void check_pattern(const SparseMatrix& A) const;
   void solve_a(const Eigen::VectorXd& b, Eigen::VectorXd& x);
-  void scatter_permuted_transpose(const SparseRowMatrix& H);
-  void blocked_lower_solve(Index m);
-  Index compact_nonzero_rows(Index m);
 
-  CholmodOptions options_;
+  int threads_;
   Common common_;
-  std::vector<std::unique_ptr<SolveWorkspace>> workspaces_;
+  SolveWorkspace workspace_;  // of the single-vector solves
+  SupernodalCompliance compliance_;
   cholmod_factor* L_ = nullptr;
   Index n_ = 0;
   std::vector<int> outer_, inner_;  // the analysed pattern
-  std::vector<int> iperm_;          // iperm_[original DoF] = pivot position
   bool factorized_ = false;
-  Eigen::MatrixXd B_;   // (n × m) P Hᵀ, then Z = L⁻¹ P Hᵀ
-  Eigen::MatrixXd Zc_;  // (r × m) the nonzero rows of Z
 };
 
 void CholmodBackend::analyze(const SparseMatrix& A) {
@@ -148,9 +145,7 @@ void CholmodBackend::analyze(const SparseMatrix& A) {
   n_ = A.rows();
   outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + n_ + 1);
   inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-  const int* perm = static_cast<const int*>(L_->Perm);
-  iperm_.resize(static_cast<std::size_t>(n_));
-  for (Index k = 0; k < n_; ++k) iperm_[static_cast<std::size_t>(perm[k])] = static_cast<int>(k);
+  compliance_.analyze(*L_);
   timings_.analyze_ms = clock.ms();
 }
 
@@ -186,7 +181,7 @@ void CholmodBackend::factorize(const SparseMatrix& A) {
 }
 
 void CholmodBackend::solve_a(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  SolveWorkspace& ws = *workspaces_.front();
+  SolveWorkspace& ws = workspace_;
   cholmod_dense bv = dense_view(const_cast<double*>(b.data()), n_, 1, n_);
   cholmod_solve2(CHOLMOD_A, L_, &bv, nullptr, &ws.X, nullptr, &ws.Y, &ws.E, ws.common.get());
   ws.common.check("cholmod_solve2");
@@ -211,67 +206,16 @@ void CholmodBackend::correct(const SparseRowMatrix& H, const Eigen::VectorXd& la
   timings_.correct_ms = clock.ms();
 }
 
-/// B = P Hᵀ (dense, n × m): row k of B is the column Perm[k] of H.
-void CholmodBackend::scatter_permuted_transpose(const SparseRowMatrix& H) {
-  const Index m = H.rows();
-  if (B_.rows() != n_ || B_.cols() != m) B_.resize(n_, m);
-  B_.setZero();
-  for (Index i = 0; i < m; ++i)
-    for (SparseRowMatrix::InnerIterator it(H, i); it; ++it)
-      B_(iperm_[static_cast<std::size_t>(it.col())], i) += it.value();
-}
-
-/// B ← L⁻¹ B, blocks of columns in parallel, one CHOLMOD workspace per thread.
-void CholmodBackend::blocked_lower_solve(Index m) {
-  const Index max_blocks = static_cast<Index>(workspaces_.size());
-  const Index blocks = std::clamp<Index>(m / kMinBlockColumns, 1, max_blocks);
-  bool failed = false;
-#pragma omp parallel for num_threads(static_cast<int>(blocks)) schedule(static) reduction(|| : failed)
-  for (Index blk = 0; blk < blocks; ++blk) {
-    const Index c0 = m * blk / blocks, c1 = m * (blk + 1) / blocks;
-    SolveWorkspace& ws = *workspaces_[static_cast<std::size_t>(blk)];
-    cholmod_dense bv = dense_view(B_.col(c0).data(), n_, c1 - c0, n_);
-    cholmod_solve2(CHOLMOD_L, L_, &bv, nullptr, &ws.X, nullptr, &ws.Y, &ws.E, ws.common.get());
-    if (ws.common.get()->status < CHOLMOD_OK) {
-      failed = true;
-      continue;
-    }
-    B_.middleCols(c0, c1 - c0) = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(ws.X->x), n_, c1 - c0);
-  }
-  if (failed)
-    for (const auto& ws : workspaces_) ws->common.check("cholmod_solve2 (CHOLMOD_L)");
-}
-
-/// Copies the rows of Z = B that are not all zero into Zc_; returns their count.
-Index CholmodBackend::compact_nonzero_rows(Index m) {
-  std::vector<Index> rows;
-  rows.reserve(static_cast<std::size_t>(n_));
-  for (Index k = 0; k < n_; ++k)
-    if ((B_.row(k).array() != 0.0).any()) rows.push_back(k);
-  const auto r = static_cast<Index>(rows.size());
-  if (Zc_.rows() != r || Zc_.cols() != m) Zc_.resize(r, m);
-  for (Index j = 0; j < m; ++j)
-    for (Index k = 0; k < r; ++k) Zc_(k, j) = B_(rows[static_cast<std::size_t>(k)], j);
-  return r;
-}
-
 void CholmodBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
   const Stopwatch clock;
   require_factor("compliance");
   check_jacobian(H, n_, "cpu compliance");
   const Index m = H.rows();
-  if (W.rows() != m || W.cols() != m) W.resize(m, m);
-  if (m == 0) return;
-  scatter_permuted_transpose(H);
-  blocked_lower_solve(m);
-  const Index r = compact_nonzero_rows(m);
-  W.setZero();
-  if (r > 0) {
-    const int mi = static_cast<int>(m), ri = static_cast<int>(r);
-    const double one = 1.0, zero = 0.0;
-    dsyrk_("L", "T", &mi, &ri, &one, Zc_.data(), &ri, &zero, W.data(), &mi);
+  if (m == 0) {
+    W.resize(0, 0);
+    return;
   }
-  W.triangularView<Eigen::StrictlyUpper>() = W.transpose();
+  compliance_.compute(*L_, H, W, threads_);
   timings_.compliance_ms = clock.ms();
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 /// @file cholmod_backend.hpp
-/// `cpu`: CHOLMOD supernodal Cholesky P A Pᵀ = L Lᵀ; W = Zᵀ Z with Z = L⁻¹ P Hᵀ computed by one blocked
-/// dense solve over all rows of H (OpenMP across blocks of rows), then a SYRK (OpenBLAS) over the rows of Z
-/// that are not zero (those outside the elimination-tree reach of H's columns are skipped).
+/// `cpu`: CHOLMOD supernodal Cholesky P A Pᵀ = L Lᵀ (symbolic analysis once per pattern); W = Zᵀ Z with
+/// Z = L⁻¹ P Hᵀ computed by one blocked solve over all rows of H that visits only the elimination-tree reach
+/// of each block of rows, and the product restricted to the rows both blocks reach (supernodal_compliance.hpp);
+/// OpenMP across blocks of rows. Free motion and correction by cholmod_solve2 with kept workspaces.
 
 #include <memory>
 
@@ -12,12 +13,13 @@ namespace softinv::cpu {
 
 /// Fill-reducing ordering used by the symbolic analysis.
 enum class CholmodOrdering {
+  Best,   ///< both AMD and METIS, keeping the one with the smaller factor (CHOLMOD's nmethods = 2)
   Metis,  ///< nested dissection (METIS): less fill on 3D meshes, slower analysis
   Amd,    ///< approximate minimum degree: faster analysis
 };
 
 struct CholmodOptions {
-  CholmodOrdering ordering = CholmodOrdering::Metis;
+  CholmodOrdering ordering = CholmodOrdering::Best;
   /// Threads for the blocked solve; 0 = omp_get_max_threads().
   int num_threads = 0;
 };

@@ -58,6 +58,7 @@ TEST(CholmodBackend, OrderingsAndThreadCountsAgree) {
   auto metis = cpu::make_cholmod_backend({cpu::CholmodOrdering::Metis, 2});
   const auto expected = run_backend(*metis, body.A, H);
   for (const cpu::CholmodOptions options : {cpu::CholmodOptions{cpu::CholmodOrdering::Amd, 2},
+                                            cpu::CholmodOptions{cpu::CholmodOrdering::Best, 2},
                                             cpu::CholmodOptions{cpu::CholmodOrdering::Metis, 1}}) {
     auto other = cpu::make_cholmod_backend(options);
     EXPECT_LT(relative_error(run_backend(*other, body.A, H).W, expected.W), kEquivalenceTol);
