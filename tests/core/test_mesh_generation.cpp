@@ -5,17 +5,18 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "core/mesh_generation.hpp"
+#include "core/mesh_io.hpp"
 
 namespace softinv {
 namespace {
@@ -246,28 +247,19 @@ TEST(MeshGeneration, HollowTrunkVolume) {
   expect_closed_oriented(m.surface);
 }
 
-TEST(MeshGeneration, VtkAsciiRoundTripOfCounts) {
-  const TetMesh m = generate_box(BoxParams{.lx = 2, .ly = 1, .lz = 1}, 1.0);
-  const auto path = std::filesystem::temp_directory_path() / "softinv_test_generated_box.vtk";
+TEST(MeshGeneration, VtkAsciiRoundTripsThroughReadMesh) {
+  const IcosahedralBodyParams p;
+  const TetMesh m = generate_icosahedral_body(p, 2.0 * IcosahedralBodyParams::default_size);
+  const auto path = std::filesystem::temp_directory_path() / "softinv_test_generated_icosahedral.vtk";
   write_vtk_ascii(m, path.string());
-  std::ifstream in(path);
-  std::string word;
-  Index points = -1;
-  Index cells = -1;
-  Index types_ok = 0;
-  while (in >> word) {
-    if (word == "POINTS") in >> points;
-    if (word == "CELLS") in >> cells;
-    if (word == "CELL_TYPES") {
-      Index n = 0;
-      in >> n;
-      for (Index i = 0, t = 0; i < n && (in >> t); ++i) types_ok += (t == 10);
-    }
-  }
+  const TetMesh r = read_mesh(path);
   std::filesystem::remove(path);
-  EXPECT_EQ(points, m.num_nodes());
-  EXPECT_EQ(cells, m.num_tets());
-  EXPECT_EQ(types_ok, m.num_tets());
+  ASSERT_EQ(r.num_nodes(), m.num_nodes());
+  ASSERT_EQ(r.num_tets(), m.num_tets());
+  // Coordinates are written with 17 significant digits: the round trip is exact.
+  EXPECT_EQ(r.V, m.V);
+  EXPECT_EQ(r.T, m.T);
+  EXPECT_EQ(r.region, m.region);
   EXPECT_THROW(write_vtk_ascii(m, "/nonexistent-dir/x.vtk"), Error);
 }
 
