@@ -420,6 +420,41 @@ void finish(const Problem& p, Result& r) {
   if (!r.x.allFinite() || !std::isfinite(r.objective)) r.status = Status::numerical_failure;
 }
 
+/// Warm start: moves x by the least-norm correction that puts it on the preferred working set (the given
+/// states and the equality rows), keeping the move only if the point stays feasible.
+void project_onto_working_set(const Problem& p, const Settings& s, Workspace& ws, Result& r) {
+  const Index n = p.H.rows(), m = p.C.rows();
+  if (static_cast<Index>(r.row_state.size()) != m || static_cast<Index>(r.bound_state.size()) != n) return;
+  const VectorXd x0 = r.x;
+  std::vector<Index> free, rows;
+  for (Index j = 0; j < n; ++j) {
+    const Active st = r.bound_state[static_cast<std::size_t>(j)];
+    const double b = st == Active::upper ? p.x_upper[j] : p.x_lower[j];
+    if (st != Active::inactive && std::isfinite(b)) r.x[j] = b;
+    else free.push_back(j);
+  }
+  for (Index i = 0; i < m; ++i) {
+    const Active st = r.row_state[static_cast<std::size_t>(i)];
+    if (p.c_lower[i] == p.c_upper[i] || (st == Active::lower && std::isfinite(p.c_lower[i])) ||
+        (st == Active::upper && std::isfinite(p.c_upper[i]))) rows.push_back(i);
+  }
+  if (!rows.empty() && !free.empty()) {
+    MatrixXd A(static_cast<Index>(rows.size()), static_cast<Index>(free.size()));
+    VectorXd res(A.rows());
+    for (Index a = 0; a < A.rows(); ++a) {
+      const Index i = rows[static_cast<std::size_t>(a)];
+      const Active st = r.row_state[static_cast<std::size_t>(i)];
+      res[a] = (st == Active::upper ? p.c_upper[i] : p.c_lower[i]) - p.C.row(i).dot(r.x);
+      for (Index b = 0; b < A.cols(); ++b) A(a, b) = p.C(i, free[static_cast<std::size_t>(b)]);
+    }
+    const VectorXd dx = A.completeOrthogonalDecomposition().solve(res);
+    for (Index b = 0; b < A.cols(); ++b) r.x[free[static_cast<std::size_t>(b)]] += dx[b];
+  }
+  ActiveSet check(p, s, ws, r);
+  check.set_tolerances();
+  if (!r.x.allFinite() || !check.feasible()) r.x = x0;
+}
+
 }  // namespace
 
 void solve(const Problem& problem, const Settings& settings, Workspace& workspace, Result& result, bool warm_start) {
@@ -432,6 +467,7 @@ void solve(const Problem& problem, const Settings& settings, Workspace& workspac
   }
   result.iterations = 0;
   result.status = Status::numerical_failure;
+  if (warm_start) project_onto_working_set(problem, settings, workspace, result);
   ActiveSet solver(problem, settings, workspace, result);
   solver.set_tolerances();
   if (!solver.feasible()) {

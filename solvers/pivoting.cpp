@@ -1,0 +1,172 @@
+/// @file pivoting.cpp
+#include "solvers/pivoting.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/errors.hpp"
+#include "solvers/gauss_seidel.hpp"
+#include "solvers/qpcc_piece.hpp"
+
+namespace softinv::qpcc {
+namespace {
+
+/// The fixed actuation of the initialisation (Settings::initial_actuation).
+void initial_actuation(const Problem& p, const Settings& s, Workspace& ws, bool warm) {
+  const Index na = p.n_actuators;
+  if (s.initial_actuation == InitialActuation::given) {
+    if (s.given_actuation.size() != na) {
+      throw InvalidArgument("qpcc: given_actuation: expected " + std::to_string(na) + " numbers, got " +
+                            std::to_string(s.given_actuation.size()));
+    }
+    ws.actuation = s.given_actuation;
+  } else if (s.initial_actuation == InitialActuation::previous && warm) {
+    ws.actuation = ws.previous_lambda.head(na);
+  } else {
+    ws.actuation.setZero(na);
+  }
+}
+
+/// Gauss-Seidel modes and the start point of the first piece (with the previous working set when warm).
+void initialise(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
+  const bool warm = s.warm_start && ws.has_previous;
+  const Index na = p.n_actuators, nc = p.n_contacts;
+  initial_actuation(p, s, ws, warm);
+  if (warm) ws.lambda_c = ws.previous_lambda.tail(3 * nc);
+  else ws.lambda_c.setZero(3 * nc);
+  std::vector<std::uint8_t> modes;
+  const GaussSeidelStats gs = gauss_seidel_contacts(p, ws.actuation, ws.lambda_c, modes, s.gauss_seidel_sweeps,
+                                                    s.gauss_seidel_tolerance, ws.contact_inverse);
+  result.gauss_seidel_sweeps = gs.sweeps;
+  set_contact_modes(p, modes, ws);
+  ws.qp_result.x.resize(na + 3 * nc);
+  ws.qp_result.x << ws.actuation, ws.lambda_c;
+  if (warm) {
+    ws.qp_result.row_state = ws.previous_row_state;
+    ws.qp_result.bound_state = ws.previous_bound_state;
+  } else {
+    ws.qp_result.row_state.clear();
+    ws.qp_result.bound_state.clear();
+  }
+}
+
+/// Contacts whose bound is active in the working set with a positive dual, by decreasing dual.
+void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws,
+                        std::vector<std::pair<double, Index>>& candidates) {
+  const Index na = p.n_actuators;
+  const qp::Result& q = ws.qp_result;
+  const double scale = ws.qp.g.lpNorm<Eigen::Infinity>() +
+                       ws.qp.H.lpNorm<Eigen::Infinity>() * q.x.lpNorm<Eigen::Infinity>();
+  const double tol = s.candidate_tolerance * std::max(scale, std::numeric_limits<double>::min());
+  candidates.clear();
+  for (Index i = 0; i < p.n_contacts; ++i) {
+    double dual = 0.0;
+    if (ws.sticking[static_cast<std::size_t>(i)]) {
+      const Index col = na + 3 * i;
+      if (q.bound_state[static_cast<std::size_t>(col)] == qp::Active::lower) dual = q.z[col];
+    } else {
+      const Index row = na + 1 + 3 * i;
+      if (q.row_state[static_cast<std::size_t>(row)] == qp::Active::lower) {
+        dual = q.y[row] * ws.qp.C.row(row).lpNorm<Eigen::Infinity>();
+      }
+    }
+    if (dual > tol) candidates.emplace_back(dual, i);
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+}
+
+/// The contact whose mode is most violated at the least infeasible point of a failed piece: an inactive
+/// one with δn < 0 or a sticking one with δ ≠ 0 or λn < 0; -1 if none.
+Index most_violated_contact(const Problem& p, const Workspace& ws, const std::set<std::vector<std::uint8_t>>& visited) {
+  const Index na = p.n_actuators;
+  const Eigen::VectorXd& x = ws.qp_result.x;
+  Index best = -1;
+  double worst = 0.0;
+  for (Index i = 0; i < p.n_contacts; ++i) {
+    std::vector<std::uint8_t> flipped = ws.sticking;
+    flipped[static_cast<std::size_t>(i)] ^= 1;
+    if (visited.count(flipped)) continue;
+    double v = 0.0;
+    for (Index k = 0; k < 3; ++k) {
+      const Index row = na + 1 + 3 * i + k;
+      const double cx = ws.qp.C.row(row).dot(x);
+      const double scale = ws.qp.C.row(row).lpNorm<Eigen::Infinity>() * std::max(x.lpNorm<Eigen::Infinity>(), 1e-300);
+      v = std::max(v, std::max({ws.qp.c_lower[row] - cx, cx - ws.qp.c_upper[row], 0.0}) / std::max(scale, 1e-300));
+    }
+    if (ws.sticking[static_cast<std::size_t>(i)]) v = std::max(v, -x[na + 3 * i] / std::max(x.lpNorm<Eigen::Infinity>(), 1e-300));
+    if (v > worst) worst = v, best = i;
+  }
+  return best;
+}
+
+/// The first piece: the Gauss-Seidel modes; if their QP is infeasible, the most violated contact is
+/// flipped (to modes not yet tried, at most max_pivots times), then displacement bounds are released if
+/// that is allowed.
+qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
+  std::set<std::vector<std::uint8_t>> visited{ws.sticking};
+  qp::Status st = solve_piece(p, s, ws, result, true, false);
+  for (int k = 0; k < s.max_pivots && st == qp::Status::infeasible; ++k) {
+    const Index i = most_violated_contact(p, ws, visited);
+    if (i < 0) break;
+    std::vector<std::uint8_t> modes = ws.sticking;
+    modes[static_cast<std::size_t>(i)] ^= 1;
+    visited.insert(modes);
+    set_contact_modes(p, modes, ws);
+    st = solve_piece(p, s, ws, result, true, false);
+  }
+  if (st == qp::Status::infeasible) st = solve_piece(p, s, ws, result, true, true);
+  return st;
+}
+
+/// Pivots until no candidate improves f or the limit is reached.
+Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
+  std::set<std::vector<std::uint8_t>> visited{ws.sticking};
+  std::vector<std::pair<double, Index>> candidates;
+  double best = piece_objective(ws);
+  const double ftol = s.improvement_tolerance * std::max({ws.objective_constant, std::abs(best),
+                                                          std::numeric_limits<double>::min()});
+  for (;;) {
+    collect_candidates(p, s, ws, candidates);
+    bool improved = false;
+    for (const auto& [dual, i] : candidates) {
+      std::vector<std::uint8_t> modes = ws.sticking;
+      modes[static_cast<std::size_t>(i)] ^= 1;
+      if (!visited.insert(modes).second) continue;
+      if (result.pivots >= s.max_pivots) return Status::local_optimum_at_pivot_limit;
+      ws.qp_saved = ws.qp_result;
+      const std::vector<std::uint8_t> kept = ws.sticking;
+      set_contact_modes(p, modes, ws);
+      const qp::Status st = solve_piece(p, s, ws, result, true, false);
+      if (st == qp::Status::solved && piece_objective(ws) < best - ftol) {
+        best = piece_objective(ws);
+        ++result.pivots;
+        improved = true;
+        break;
+      }
+      ws.qp_result = ws.qp_saved;
+      set_contact_modes(p, kept, ws);
+    }
+    if (!improved) return Status::solved;
+  }
+}
+
+}  // namespace
+
+void PivotingSolver::solve(const Problem& problem, const Settings& settings, Workspace& ws, Result& result) const {
+  const auto start = std::chrono::steady_clock::now();
+  reset_result(result);
+  prepare_pieces(problem, ws);
+  initialise(problem, settings, ws, result);
+  const qp::Status first = first_piece(problem, settings, ws, result);
+  result.status = first == qp::Status::solved ? pivot(problem, settings, ws, result) : status_of(first);
+  finish_result(problem, ws, result);
+  result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace softinv::qpcc

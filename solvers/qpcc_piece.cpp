@@ -1,0 +1,180 @@
+/// @file qpcc_piece.cpp
+#include "solvers/qpcc_piece.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace softinv::qpcc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double value_or(const std::optional<double>& v, double fallback) { return v ? *v : fallback; }
+
+const ActuatorLimits& limits_of(const Problem& p, Index a) {
+  static const ActuatorLimits kNone{};
+  return p.actuators.empty() ? kNone : p.actuators[static_cast<std::size_t>(a)];
+}
+
+/// H = Eᵀ D E + ε Waa (actuator block), g = Eᵀ D δe_free, with E = W_{e,x}; and the constant of f.
+void build_objective(const Problem& p, Workspace& ws) {
+  const Index ne = p.n_effector_rows, na = p.n_actuators, n = p.n_variables();
+  const auto E = p.W.block(0, ne, ne, n);
+  const Eigen::VectorXd w = p.effector_weights.size() ? p.effector_weights : Eigen::VectorXd::Ones(ne);
+  const auto de = p.delta_free.head(ne);
+  ws.qp.H.noalias() = E.transpose() * w.asDiagonal() * E;
+  ws.qp.g.noalias() = E.transpose() * w.cwiseProduct(de);
+  ws.objective_constant = 0.5 * de.dot(w.cwiseProduct(de));
+  double eps = p.energy_weight;
+  const auto Waa = p.W.block(ne, ne, na, na);
+  if (p.scale_energy_weight && na > 0 && n > 0) {
+    const double waa = Waa.lpNorm<Eigen::Infinity>();
+    if (waa > 0) eps *= ws.qp.H.lpNorm<Eigen::Infinity>() / waa;
+  }
+  ws.effective_energy_weight = eps;
+  ws.qp.H.topLeftCorner(na, na) += eps * Waa;
+}
+
+/// Rows: actuator displacements, Σ λn, contact (n, t1, t2); actuator force bounds.
+void build_rows(const Problem& p, Workspace& ws) {
+  const Index ne = p.n_effector_rows, na = p.n_actuators, nc = p.n_contacts, n = p.n_variables();
+  ws.qp.C.setZero(na + 1 + 3 * nc, n);
+  ws.qp.C.topRows(na) = p.W.block(ne, ne, na, n);
+  for (Index i = 0; i < nc; ++i) ws.qp.C(na, na + 3 * i) = 1.0;
+  ws.qp.C.bottomRows(3 * nc) = p.W.block(ne + na, ne, 3 * nc, n);
+  ws.qp.c_lower.setConstant(na + 1 + 3 * nc, -kInf);
+  ws.qp.c_upper.setConstant(na + 1 + 3 * nc, kInf);
+  ws.qp.x_lower.setConstant(n, -kInf);
+  ws.qp.x_upper.setConstant(n, kInf);
+  for (Index a = 0; a < na; ++a) {
+    const ActuatorLimits& l = limits_of(p, a);
+    const double df = p.delta_free[ne + a];
+    ws.qp.c_lower[a] = value_or(l.disp_min, -kInf) - df;
+    ws.qp.c_upper[a] = value_or(l.disp_max, kInf) - df;
+    ws.qp.x_lower[a] = value_or(l.force_min, -kInf);
+    ws.qp.x_upper[a] = value_or(l.force_max, kInf);
+  }
+  if (p.min_total_normal_force) ws.qp.c_lower[na] = *p.min_total_normal_force;
+}
+
+/// The not-yet-released actuator whose displacement row is most violated at the least infeasible point
+/// of the failed piece; -1 if none is violated.
+Index most_violated_displacement(const Problem& p, const Workspace& ws) {
+  Index best = -1;
+  double worst = 0.0;
+  for (Index a = 0; a < p.n_actuators; ++a) {
+    if (ws.released[static_cast<std::size_t>(a)]) continue;
+    const double lo = ws.qp.c_lower[a], hi = ws.qp.c_upper[a];
+    if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
+    const double v = ws.qp.C.row(a).dot(ws.qp_result.x);
+    const double scale = std::max({std::isfinite(lo) ? std::abs(lo) : 0.0, std::isfinite(hi) ? std::abs(hi) : 0.0,
+                                   ws.qp.C.row(a).lpNorm<Eigen::Infinity>() * ws.qp_result.x.lpNorm<Eigen::Infinity>(),
+                                   std::numeric_limits<double>::min()});
+    const double viol = std::max({lo - v, v - hi, 0.0}) / scale;
+    if (viol > std::max(worst, 10 * std::numeric_limits<double>::epsilon())) worst = viol, best = a;
+  }
+  return best;
+}
+
+void release(const Problem& p, Index a, Workspace& ws, Result& result) {
+  const auto sa = static_cast<std::size_t>(a);
+  ws.released[sa] = 1;
+  ws.qp.c_lower[a] = -kInf;
+  ws.qp.c_upper[a] = kInf;
+  const ActuatorLimits& l = limits_of(p, a);
+  const double held = std::clamp(ws.actuation[a], value_or(l.force_min, -kInf), value_or(l.force_max, kInf));
+  ws.qp.x_lower[a] = ws.qp.x_upper[a] = held;
+  result.releases.push_back({a, held, "its displacement bound makes the QP piece infeasible"});
+}
+
+}  // namespace
+
+void prepare_pieces(const Problem& problem, Workspace& ws) {
+  validate(problem);
+  const Index na = problem.n_actuators, nc = problem.n_contacts;
+  if (ws.previous_actuators != na || ws.previous_contacts != nc) ws.has_previous = false;
+  build_objective(problem, ws);
+  build_rows(problem, ws);
+  ws.released.assign(static_cast<std::size_t>(na), 0);
+  ws.sticking.resize(static_cast<std::size_t>(nc));
+  ws.actuation.setZero(na);
+}
+
+void set_contact_modes(const Problem& problem, const std::vector<std::uint8_t>& sticking, Workspace& ws) {
+  const Index ne = problem.n_effector_rows, na = problem.n_actuators;
+  ws.sticking = sticking;
+  for (Index i = 0; i < problem.n_contacts; ++i) {
+    const Index row = na + 1 + 3 * i, col = na + 3 * i;
+    const bool stick = sticking[static_cast<std::size_t>(i)] != 0;
+    for (Index k = 0; k < 3; ++k) {
+      const double gap = -problem.delta_free[ne + na + 3 * i + k];
+      ws.qp.c_lower[row + k] = stick || k == 0 ? gap : -kInf;
+      ws.qp.c_upper[row + k] = stick ? gap : kInf;
+      ws.qp.x_lower[col + k] = stick ? (k == 0 ? 0.0 : -kInf) : 0.0;
+      ws.qp.x_upper[col + k] = stick ? kInf : 0.0;
+    }
+  }
+}
+
+qp::Status solve_piece(const Problem& problem, const Settings& settings, Workspace& ws, Result& result, bool warm,
+                       bool allow_release) {
+  for (;;) {
+    qp::solve(ws.qp, settings.qp, ws.qp_workspace, ws.qp_result, warm);
+    ++result.qp_solves;
+    result.qp_iterations += ws.qp_result.iterations;
+    if (ws.qp_result.status != qp::Status::infeasible || !allow_release || !settings.release_infeasible_displacement) {
+      return ws.qp_result.status;
+    }
+    const Index a = most_violated_displacement(problem, ws);
+    if (a < 0) return qp::Status::infeasible;
+    release(problem, a, ws, result);
+    warm = true;
+  }
+}
+
+void reset_result(Result& result) {
+  result.status = Status::numerical_failure;
+  result.pivots = result.qp_solves = result.qp_iterations = result.gauss_seidel_sweeps = 0;
+  result.releases.clear();
+}
+
+double piece_objective(const Workspace& ws) { return ws.qp_result.objective + ws.objective_constant; }
+
+Status status_of(qp::Status status) {
+  switch (status) {
+    case qp::Status::solved: return Status::solved;
+    case qp::Status::infeasible: return Status::infeasible;
+    case qp::Status::indefinite: return Status::indefinite;
+    default: return Status::numerical_failure;
+  }
+}
+
+void finish_result(const Problem& p, Workspace& ws, Result& result) {
+  const Index ne = p.n_effector_rows, na = p.n_actuators, nc = p.n_contacts;
+  const qp::Result& q = ws.qp_result;
+  result.lambda = q.x;
+  result.sticking = ws.sticking;
+  result.delta = p.delta_free;
+  result.delta.noalias() += p.W.middleCols(ne, p.n_variables()) * q.x;
+  result.duals = q.y;
+  result.bound_duals = q.z;
+  result.objective = piece_objective(ws);
+  result.primal_residual = q.primal_residual;
+  result.dual_residual = q.dual_residual;
+  result.complementarity = 0.0;
+  for (Index i = 0; i < nc; ++i) {
+    const double work = std::abs(q.x[na + 3 * i] * result.delta[ne + na + 3 * i]);
+    result.complementarity = std::max(result.complementarity, work);
+  }
+  result.effective_energy_weight = ws.effective_energy_weight;
+  ws.has_previous = result.status == Status::solved || result.status == Status::local_optimum_at_pivot_limit;
+  ws.previous_actuators = na;
+  ws.previous_contacts = nc;
+  ws.previous_lambda = q.x;
+  ws.previous_sticking = ws.sticking;
+  ws.previous_row_state = q.row_state;
+  ws.previous_bound_state = q.bound_state;
+}
+
+}  // namespace softinv::qpcc

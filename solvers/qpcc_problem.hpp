@@ -1,0 +1,53 @@
+#pragma once
+/// @file qpcc_problem.hpp
+/// The QPCC of the paper (sections III-C to III-E) in constraint space: the compliance W and the free
+/// displacements δ_free of effectors, actuators and contacts, the actuator limits and the well-posedness
+/// terms. Independent of the FEM: the simulation fills it from its W_ij blocks.
+///
+/// Variables λ = [λa; λc], λc = (λn, λt1, λt2) per contact. Minimise
+///     f(λ) = ½ Σ_i w_i (δe,i)² + ½ ε λaᵀ Waa λa,   δ = W_{·,x} λ + δ_free   (x: actuator and contact columns)
+/// subject to the actuator force and displacement bounds, Σ λn ≥ λc,min (optional), and per contact
+/// either inactive (λn = λt = 0, δn ≥ 0) or sticking (λn ≥ 0, δn = δt1 = δt2 = 0).
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace softinv::qpcc {
+
+using Index = Eigen::Index;
+
+/// Limits of one actuator; an empty optional is no bound. Per-step variation limits are folded in by the
+/// caller.
+struct ActuatorLimits {
+  std::optional<double> force_min;  ///< λa ≥ force_min (force units, mN for cables)
+  std::optional<double> force_max;  ///< λa ≤ force_max
+  std::optional<double> disp_min;   ///< δa ≥ disp_min (displacement units, mm for cables)
+  std::optional<double> disp_max;   ///< δa ≤ disp_max
+};
+
+/// One QPCC instance. m = n_effector_rows + n_actuators + 3 n_contacts.
+struct Problem {
+  /// (m × m) symmetric positive semi-definite compliance; rows and columns ordered effectors, actuators,
+  /// contacts as (normal, tangent 1, tangent 2) per contact; mm/mN
+  Eigen::MatrixXd W;
+  Eigen::VectorXd delta_free;        ///< (m) free-motion shifts, displacements and gaps, mm
+  Index n_effector_rows = 0;         ///< ne
+  Index n_actuators = 0;             ///< na
+  Index n_contacts = 0;              ///< nc
+  Eigen::VectorXd effector_weights;  ///< (ne) w_i ≥ 0; empty means all 1
+  std::vector<ActuatorLimits> actuators;  ///< (na) limits; empty means none
+  double energy_weight = 0.0;        ///< ε ≥ 0 of the mechanical-work term ½ ε λaᵀ Waa λa
+  /// Use ε ‖Q‖∞ / ‖Waa‖∞ instead of ε, Q = W_{e,x}ᵀ diag(w) W_{e,x} (the reference implementation's scaling)
+  bool scale_energy_weight = false;
+  std::optional<double> min_total_normal_force;  ///< Σ λn ≥ this (force units), or none
+
+  [[nodiscard]] Index size() const { return n_effector_rows + n_actuators + 3 * n_contacts; }
+  [[nodiscard]] Index n_variables() const { return n_actuators + 3 * n_contacts; }
+};
+
+/// Checks sizes and values; throws InvalidArgument naming the field ("expected X, got Y").
+void validate(const Problem& problem);
+
+}  // namespace softinv::qpcc

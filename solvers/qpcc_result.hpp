@@ -1,0 +1,55 @@
+#pragma once
+/// @file qpcc_result.hpp
+/// What a QPCC solve returns.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace softinv::qpcc {
+
+/// How a QPCC solve ended.
+enum class Status : std::uint8_t {
+  solved,                         ///< no pivot improves (pivoting: a local optimum) / the global optimum (enumerate)
+  local_optimum_at_pivot_limit,   ///< the pivot limit stopped the iteration; λ is the best point found
+  infeasible,                     ///< no contact mode admits a feasible QP, even with displacement bounds released
+  indefinite,                     ///< a QP piece has negative curvature (W not PSD, or negative weights)
+  numerical_failure,              ///< a NaN, an unbounded piece, or the QP's safety cap
+};
+
+/// An actuator displacement bound released because it made the QP infeasible; the actuator keeps its
+/// force for this solve.
+struct ReleaseEvent {
+  Eigen::Index actuator = 0;   ///< index among the actuators
+  double held_force = 0.0;     ///< the force it keeps (its current force, clamped to its force bounds)
+  std::string reason;          ///< why, in words
+};
+
+struct Result {
+  Eigen::VectorXd lambda;              ///< (na + 3 nc) actuator forces, then (λn, λt1, λt2) per contact
+  std::vector<std::uint8_t> sticking;  ///< (nc) 1 sticking, 0 inactive
+  Eigen::VectorXd delta;               ///< (m) δ = W_{·,x} λ + δ_free at the solution
+  /// (na + 1 + 3 nc) multipliers of the final QP's rows: actuator displacement rows, the total normal
+  /// force row, then the (n, t1, t2) rows of each contact; sign convention of qp.hpp
+  Eigen::VectorXd duals;
+  Eigen::VectorXd bound_duals;         ///< (na + 3 nc) multipliers of the variable bounds
+  Status status = Status::numerical_failure;
+  int pivots = 0;                      ///< accepted pivots
+  int qp_solves = 0;                   ///< QP pieces solved (rejected pivots included)
+  int qp_iterations = 0;               ///< working-set changes over every QP piece
+  int gauss_seidel_sweeps = 0;         ///< sweeps of the initialisation
+  double objective = 0.0;              ///< f(λ)
+  double primal_residual = 0.0;        ///< max bound or row violation of the final QP
+  double dual_residual = 0.0;          ///< ‖∇ − Cᵀ y − z‖∞ of the final QP
+  double complementarity = 0.0;        ///< max over contacts of |λn δn| (work units)
+  double time_ms = 0.0;                ///< wall time of the solve
+  double effective_energy_weight = 0.0;  ///< ε as used (after the optional ‖Q‖∞/‖Waa‖∞ scaling)
+  std::vector<ReleaseEvent> releases;  ///< displacement bounds released in this solve
+};
+
+/// "solved", "local_optimum_at_pivot_limit", "infeasible", "indefinite", "numerical_failure".
+const char* to_string(Status status);
+
+}  // namespace softinv::qpcc

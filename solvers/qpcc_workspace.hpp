@@ -1,0 +1,39 @@
+#pragma once
+/// @file qpcc_workspace.hpp
+/// Buffers of a QPCC solve, sized on the first solve and reused, and the previous solution (warm start
+/// of the next time step).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "solvers/qp.hpp"
+
+namespace softinv::qpcc {
+
+/// The QP piece of one contact mode has a fixed layout, so only bounds change between modes:
+/// variables x = [λa (na); λc (3 nc)]; rows [actuator displacement rows (na); Σ λn row (1);
+/// contact rows (n, t1, t2) per contact (3 nc)].
+struct Workspace {
+  qp::Problem qp;              ///< the current piece
+  qp::Workspace qp_workspace;  ///< its solver's buffers
+  qp::Result qp_result;        ///< its solution (and the warm start of the next piece)
+  qp::Result qp_saved;         ///< the best piece's solution while a pivot is tried
+  double objective_constant = 0.0;        ///< ½ Σ w_i (δe,i^free)²: f = QP objective + this
+  double effective_energy_weight = 0.0;   ///< ε as used
+  std::vector<std::uint8_t> sticking;     ///< (nc) the current contact modes
+  std::vector<std::uint8_t> released;     ///< (na) 1 where the displacement bound is released
+  Eigen::VectorXd actuation;              ///< (na) the initialisation's fixed actuation (held forces)
+  Eigen::VectorXd lambda_c;               ///< (3 nc) Gauss-Seidel iterate
+  std::vector<Eigen::Matrix3d> contact_inverse;  ///< (nc) pseudo-inverses of the 3 × 3 W_ii blocks
+
+  // The previous solve, reused when the next problem has the same sizes.
+  bool has_previous = false;
+  Eigen::Index previous_actuators = -1, previous_contacts = -1;
+  Eigen::VectorXd previous_lambda;
+  std::vector<std::uint8_t> previous_sticking;
+  std::vector<qp::Active> previous_row_state, previous_bound_state;
+};
+
+}  // namespace softinv::qpcc
