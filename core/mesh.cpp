@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include <Eigen/Geometry>
@@ -98,37 +99,60 @@ Index orient_tets(TetMesh& mesh) {
   return flipped;
 }
 
-Eigen::MatrixX3i boundary_surface(const Eigen::MatrixX4i& T) {
-  // The four faces of a positive tet (a, b, c, d), each counter-clockwise seen from outside.
-  constexpr std::array<std::array<int, 3>, 4> kFaces{{{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}}};
-  struct Face {
-    std::array<int, 3> key;  // sorted node indices
-    Index tet;
-    int local;
+namespace {
+
+// The four faces of a positive tet (a, b, c, d), each counter-clockwise seen from outside.
+constexpr std::array<std::array<int, 3>, 4> kTetFaces{{{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}}};
+
+/// Face ids (4 · tet + local face) bucketed by their smallest node: a counting sort, O(#T + #V).
+/// @param[out] offsets  (#V + 1) bucket starts into the returned ids
+std::vector<Index> faces_by_min_node(const Eigen::MatrixX4i& T, std::vector<Index>& offsets) {
+  const Index num_nodes = T.size() > 0 ? Index{T.maxCoeff()} + 1 : 0;
+  offsets.assign(static_cast<std::size_t>(num_nodes) + 1, 0);
+  auto min_node = [&T](Index face) {
+    const auto& f = kTetFaces[face % 4];
+    return std::min({T(face / 4, f[0]), T(face / 4, f[1]), T(face / 4, f[2])});
   };
-  std::vector<Face> faces;
-  faces.reserve(static_cast<std::size_t>(4 * T.rows()));
-  for (Index t = 0; t < T.rows(); ++t) {
-    for (int f = 0; f < 4; ++f) {
-      std::array<int, 3> key{T(t, kFaces[f][0]), T(t, kFaces[f][1]), T(t, kFaces[f][2])};
-      std::sort(key.begin(), key.end());
-      faces.push_back({key, t, f});
+  for (Index face = 0; face < 4 * T.rows(); ++face) ++offsets[min_node(face) + 1];
+  for (std::size_t i = 1; i < offsets.size(); ++i) offsets[i] += offsets[i - 1];
+  std::vector<Index> ids(static_cast<std::size_t>(4 * T.rows()));
+  std::vector<Index> fill(offsets.begin(), offsets.end() - 1);
+  for (Index face = 0; face < 4 * T.rows(); ++face) ids[fill[min_node(face)]++] = face;
+  return ids;
+}
+
+}  // namespace
+
+Eigen::MatrixX3i boundary_surface(const Eigen::MatrixX4i& T) {
+  if (T.size() > 0 && T.minCoeff() < 0)
+    throw InvalidArgument("boundary_surface: expected node indices ≥ 0, got " + std::to_string(T.minCoeff()));
+  std::vector<Index> offsets;
+  const std::vector<Index> ids = faces_by_min_node(T, offsets);
+  // Within a bucket (faces sharing their smallest node), faces match when their other two nodes do.
+  std::vector<std::pair<std::uint64_t, Index>> bucket;
+  std::vector<Index> boundary;
+  for (std::size_t v = 0; v + 1 < offsets.size(); ++v) {
+    bucket.clear();
+    for (Index k = offsets[v]; k < offsets[v + 1]; ++k) {
+      const Index face = ids[static_cast<std::size_t>(k)];
+      const auto& f = kTetFaces[face % 4];
+      std::array<int, 3> n{T(face / 4, f[0]), T(face / 4, f[1]), T(face / 4, f[2])};
+      std::sort(n.begin(), n.end());
+      bucket.emplace_back((static_cast<std::uint64_t>(n[1]) << 32) | static_cast<std::uint32_t>(n[2]), face);
+    }
+    std::sort(bucket.begin(), bucket.end());
+    for (std::size_t i = 0; i < bucket.size();) {
+      std::size_t j = i + 1;
+      while (j < bucket.size() && bucket[j].first == bucket[i].first) ++j;
+      if (j == i + 1) boundary.push_back(bucket[i].second);
+      i = j;
     }
   }
-  std::sort(faces.begin(), faces.end(), [](const Face& x, const Face& y) { return x.key < y.key; });
-  std::vector<std::array<int, 3>> boundary;
-  for (std::size_t i = 0; i < faces.size();) {
-    std::size_t j = i + 1;
-    while (j < faces.size() && faces[j].key == faces[i].key) ++j;
-    if (j == i + 1) {
-      const auto& f = kFaces[faces[i].local];
-      boundary.push_back({T(faces[i].tet, f[0]), T(faces[i].tet, f[1]), T(faces[i].tet, f[2])});
-    }
-    i = j;
-  }
+  std::sort(boundary.begin(), boundary.end());  // tet order, independent of the bucketing
   Eigen::MatrixX3i F(static_cast<Index>(boundary.size()), 3);
   for (std::size_t i = 0; i < boundary.size(); ++i) {
-    for (int k = 0; k < 3; ++k) F(static_cast<Index>(i), k) = boundary[i][k];
+    const auto& f = kTetFaces[boundary[i] % 4];
+    for (int k = 0; k < 3; ++k) F(static_cast<Index>(i), k) = T(boundary[i] / 4, f[k]);
   }
   return F;
 }
