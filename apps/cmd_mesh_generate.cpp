@@ -16,9 +16,9 @@ namespace {
 
 struct MeshGenerateOptions {
   std::string shape;
-  double size = 0.0;  ///< mm; 0: unset
-  long nodes = 0;     ///< 0: unset
-  double scale = 0.0; ///< 0: unset
+  double size = 0.0;   ///< mm; 0: unset
+  long nodes = 0;      ///< 0: unset
+  double scale = 0.0;  ///< 0: unset
   std::string out;
 };
 
@@ -46,22 +46,25 @@ void run_mesh_generate(const MeshGenerateOptions& o) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_vtk_ascii(result.mesh, o.out);
   std::cout << o.shape << ": h = " << result.size << " mm, " << result.mesh.num_nodes() << " nodes ("
-            << reference_node_count(params) << " in the paper's mesh), " << result.mesh.num_tets() << " tetrahedra, "
-            << result.mesh.surface.rows() << " surface triangles, " << result.runs << " generator run(s), "
-            << seconds << " s -> " << o.out << "\n";
+            << reference_node_count(params) << " in the paper's mesh), " << result.mesh.num_tets()
+            << " tetrahedra, " << result.mesh.surface.rows() << " surface triangles, " << result.runs
+            << " generator run(s), " << seconds << " s -> " << o.out << "\n";
 }
 
 }  // namespace
 
 void add_mesh_generate_command(CLI::App& mesh) {
   auto options = std::make_shared<MeshGenerateOptions>();
-  CLI::App* cmd = mesh.add_subcommand("generate", "Generate a tetrahedral mesh of a robot shape (mm), write VTK");
+  CLI::App* cmd =
+      mesh.add_subcommand("generate", "Generate a tetrahedral mesh of a robot shape (mm), write VTK");
   cmd->add_option("shape", options->shape, "box | ring | trunk | icosahedral | cup")
       ->required()
       ->check(CLI::IsMember({"box", "ring", "trunk", "icosahedral", "cup"}));
-  auto* size = cmd->add_option("--size", options->size, "characteristic element length h, mm (default: the shape's)")
-                   ->check(CLI::PositiveNumber);
-  auto* nodes = cmd->add_option("--nodes", options->nodes, "target node count (searches h)")->check(CLI::Range(8L, 100000000L));
+  auto* size =
+      cmd->add_option("--size", options->size, "characteristic element length h, mm (default: the shape's)")
+          ->check(CLI::PositiveNumber);
+  auto* nodes = cmd->add_option("--nodes", options->nodes, "target node count (searches h)")
+                    ->check(CLI::Range(8L, 100000000L));
   auto* scale = cmd->add_option("--scale", options->scale, "target = scale x the paper's node count")
                     ->check(CLI::PositiveNumber);
   size->excludes(nodes)->excludes(scale);

@@ -23,7 +23,8 @@ void check_positive(double value, const char* name) {
 Index cell_count(double l, double h) {
   const double n = std::round(l / h);
   if (n > 1e4) {
-    throw InvalidArgument("generate_box: expected at most 1e4 cells per axis, got l / h = " + std::to_string(n));
+    throw InvalidArgument("generate_box: expected at most 1e4 cells per axis, got l / h = " +
+                          std::to_string(n));
   }
   return std::max<Index>(1, static_cast<Index>(n));
 }

@@ -38,6 +38,16 @@ void ensure_gmsh_initialized() {
   (void)initialized;
 }
 
+/// Whether this gmsh build has the Netgen optimiser (Debian's 4.8 build has not; it then uses gmsh's own).
+bool gmsh_has_netgen() {
+  static const bool has = [] {
+    std::string options;
+    gmsh::option::getString("General.BuildOptions", options);
+    return options.find("Netgen") != std::string::npos;
+  }();
+  return has;
+}
+
 /// A gmsh model that lives for one generator call: created with the meshing options for element length h,
 /// removed on destruction (also when generation throws).
 class ScopedGmshModel {
@@ -51,7 +61,8 @@ class ScopedGmshModel {
     gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
     gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
     gmsh::option::setNumber("Mesh.Algorithm3D", 1);  // Delaunay
-    gmsh::option::setNumber("Mesh.Optimize", 1);     // gmsh's tet optimiser (this build has no Netgen)
+    gmsh::option::setNumber("Mesh.Optimize", 1);     // gmsh's own tet optimiser
+    if (gmsh_has_netgen()) gmsh::option::setNumber("Mesh.OptimizeNetgen", 1);
   }
   ~ScopedGmshModel() {
     try {
@@ -78,7 +89,7 @@ void check_less(const std::string& shape, double a, const char* a_name, double b
 }
 
 /// Generates the 3D mesh of the current model and collects the tetrahedra of each (volume tag, region).
-/// Nodes are renumbered densely in increasing gmsh tag order; tets are oriented positively.
+/// Nodes used by a tet are renumbered densely in the order gmsh lists them; tets are oriented positively.
 TetMesh extract_tet_mesh(const std::vector<std::pair<int, int>>& volume_regions) {
   gmsh::model::mesh::generate(3);
   std::vector<std::size_t> node_tags;
@@ -112,7 +123,8 @@ TetMesh extract_tet_mesh(const std::vector<std::pair<int, int>>& volume_regions)
   mesh.T.resize(static_cast<Index>(tets.size()), 4);
   mesh.region = Eigen::Map<const Eigen::VectorXi>(regions.data(), static_cast<Index>(regions.size()));
   for (Index t = 0; t < mesh.T.rows(); ++t) {
-    for (Index c = 0; c < 4; ++c) mesh.T(t, c) = row_of.at(tets[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)]);
+    for (Index c = 0; c < 4; ++c)
+      mesh.T(t, c) = row_of.at(tets[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)]);
   }
   orient_tets(mesh);
   mesh.surface = boundary_surface(mesh.T);
@@ -186,6 +198,9 @@ void check_trunk(const TrunkParams& p) {
   if (p.notch_count < 0) {
     throw InvalidArgument("generate_trunk: expected notch_count >= 0, got " + std::to_string(p.notch_count));
   }
+  if (!(p.hollow >= 0.0) || !(p.hollow < 1.0)) {
+    throw InvalidArgument("generate_trunk: expected hollow in [0, 1), got " + std::to_string(p.hollow));
+  }
   if (p.notch_count == 0) return;
   check_positive("trunk", p.notch_width, "notch_width");
   check_positive("trunk", p.notch_depth, "notch_depth");
@@ -196,8 +211,9 @@ void check_trunk(const TrunkParams& p) {
   const double first = p.first_notch - 0.5 * p.notch_width;
   const double last = p.first_notch + (p.notch_count - 1) * p.notch_pitch + 0.5 * p.notch_width;
   if (!(first > 0.0) || !(last < p.length)) {
-    throw InvalidArgument("generate_trunk: expected the notches inside (0, length = " + std::to_string(p.length) +
-                          "), got [" + std::to_string(first) + ", " + std::to_string(last) + "]");
+    throw InvalidArgument(
+        "generate_trunk: expected the notches inside (0, length = " + std::to_string(p.length) + "), got [" +
+        std::to_string(first) + ", " + std::to_string(last) + "]");
   }
 }
 
@@ -205,9 +221,6 @@ void check_trunk(const TrunkParams& p) {
 
 TetMesh generate_trunk(const TrunkParams& p, double h) {
   check_trunk(p);
-  if (!(p.hollow >= 0.0) || !(p.hollow < 1.0)) {
-    throw InvalidArgument("generate_trunk: expected hollow in [0, 1), got " + std::to_string(p.hollow));
-  }
   const auto radius = [&](double z) { return p.base_radius + (p.tip_radius - p.base_radius) * z / p.length; };
   return mesh_with_gmsh("trunk", h, [&] {
     namespace occ = gmsh::model::occ;
@@ -258,7 +271,8 @@ Icosahedron make_icosahedron() {
   }
   const double edge_length = 2.0 / std::sqrt(1.0 + phi * phi);  // edge of the unit-circumradius icosahedron
   const auto adjacent = [&](int i, int j) {
-    return std::abs((ico.vertices[static_cast<std::size_t>(i)] - ico.vertices[static_cast<std::size_t>(j)]).norm() -
+    return std::abs((ico.vertices[static_cast<std::size_t>(i)] - ico.vertices[static_cast<std::size_t>(j)])
+                        .norm() -
                     edge_length) < 1e-9;
   };
   for (int i = 0; i < 12; ++i) {
@@ -305,12 +319,16 @@ std::vector<std::pair<int, int>> build_icosahedral_cells(const IcosahedralBodyPa
     }
     return it->second;
   };
-  const auto directed = [&](int a, int b, int which) { return a < b ? edge(a, b)[which] : -edge(a, b)[which]; };
+  const auto directed = [&](int a, int b, int which) {
+    return a < b ? edge(a, b)[which] : -edge(a, b)[which];
+  };
   std::vector<std::pair<int, int>> cells;
   for (std::size_t f = 0; f < ico.faces.size(); ++f) {
     const auto [a, b, c] = ico.faces[f];
-    const int outer = geo::addPlaneSurface({geo::addCurveLoop({directed(a, b, 0), directed(b, c, 0), directed(c, a, 0)})});
-    const int inner = geo::addPlaneSurface({geo::addCurveLoop({directed(a, b, 1), directed(b, c, 1), directed(c, a, 1)})});
+    const int outer =
+        geo::addPlaneSurface({geo::addCurveLoop({directed(a, b, 0), directed(b, c, 0), directed(c, a, 0)})});
+    const int inner =
+        geo::addPlaneSurface({geo::addCurveLoop({directed(a, b, 1), directed(b, c, 1), directed(c, a, 1)})});
     const int shell = geo::addSurfaceLoop({outer, inner, edge(a, b)[2], edge(b, c)[2], edge(c, a)[2]});
     cells.emplace_back(geo::addVolume({shell}), static_cast<int>(f));
   }

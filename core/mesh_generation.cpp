@@ -43,7 +43,9 @@ SizedMesh generate_mesh_for_node_count(const ShapeParams& params, Index target_n
                           std::to_string(max_runs) + " and " + std::to_string(rel_tol));
   }
   const double target = static_cast<double>(target_nodes);
-  const auto error = [&](const TetMesh& m) { return std::abs(static_cast<double>(m.num_nodes()) / target - 1.0); };
+  const auto error = [&](const TetMesh& m) {
+    return std::abs(static_cast<double>(m.num_nodes()) / target - 1.0);
+  };
   // n ≈ C h^-3 for the default size gives the first guess: h = h0 (n0 / target)^(1/3) with n0 the
   // reference count; afterwards the exponent is re-estimated from the last two runs (secant in log-log).
   double h = default_size(params) * std::cbrt(static_cast<double>(reference_node_count(params)) / target);
@@ -82,18 +84,20 @@ Eigen::MatrixX3i cavity_surface(const TetMesh& mesh, const IcosahedralBodyParams
   const double phi = 0.5 * (1.0 + std::sqrt(5.0));
   const double inradius = params.radius * phi * phi / std::sqrt(3.0 * (phi * phi + 1.0));
   if (!(params.cavity_radius > 0.0) || !(params.cavity_radius < inradius)) {
-    throw InvalidArgument("cavity_surface: expected 0 < cavity_radius < outer inradius (" + std::to_string(inradius) +
-                          "), got " + std::to_string(params.cavity_radius));
+    throw InvalidArgument("cavity_surface: expected 0 < cavity_radius < outer inradius (" +
+                          std::to_string(inradius) + "), got " + std::to_string(params.cavity_radius));
   }
   const double threshold = 0.5 * (params.cavity_radius + inradius);
   std::vector<Index> rows;
   for (Index f = 0; f < mesh.surface.rows(); ++f) {
-    const Vec3 centroid = (mesh.V.row(mesh.surface(f, 0)) + mesh.V.row(mesh.surface(f, 1)) +
-                           mesh.V.row(mesh.surface(f, 2))) / 3.0;
+    const Vec3 centroid =
+        (mesh.V.row(mesh.surface(f, 0)) + mesh.V.row(mesh.surface(f, 1)) + mesh.V.row(mesh.surface(f, 2))) /
+        3.0;
     if (centroid.norm() < threshold) rows.push_back(f);
   }
   Eigen::MatrixX3i cavity(static_cast<Index>(rows.size()), 3);
-  for (Index i = 0; i < cavity.rows(); ++i) cavity.row(i) = mesh.surface.row(rows[static_cast<std::size_t>(i)]);
+  for (Index i = 0; i < cavity.rows(); ++i)
+    cavity.row(i) = mesh.surface.row(rows[static_cast<std::size_t>(i)]);
   return cavity;
 }
 
@@ -103,7 +107,8 @@ void write_vtk_ascii(const TetMesh& mesh, const std::string& path) {
   out.precision(17);
   out << "# vtk DataFile Version 2.0\nsoftinv generated mesh (mm)\nASCII\nDATASET UNSTRUCTURED_GRID\n";
   out << "POINTS " << mesh.V.rows() << " double\n";
-  for (Index v = 0; v < mesh.V.rows(); ++v) out << mesh.V(v, 0) << ' ' << mesh.V(v, 1) << ' ' << mesh.V(v, 2) << '\n';
+  for (Index v = 0; v < mesh.V.rows(); ++v)
+    out << mesh.V(v, 0) << ' ' << mesh.V(v, 1) << ' ' << mesh.V(v, 2) << '\n';
   out << "CELLS " << mesh.T.rows() << ' ' << 5 * mesh.T.rows() << '\n';
   for (Index t = 0; t < mesh.T.rows(); ++t) {
     out << "4 " << mesh.T(t, 0) << ' ' << mesh.T(t, 1) << ' ' << mesh.T(t, 2) << ' ' << mesh.T(t, 3) << '\n';
@@ -111,7 +116,8 @@ void write_vtk_ascii(const TetMesh& mesh, const std::string& path) {
   out << "CELL_TYPES " << mesh.T.rows() << '\n';
   for (Index t = 0; t < mesh.T.rows(); ++t) out << "10\n";
   out << "CELL_DATA " << mesh.T.rows() << "\nSCALARS region int 1\nLOOKUP_TABLE default\n";
-  for (Index t = 0; t < mesh.T.rows(); ++t) out << (mesh.region.size() == mesh.T.rows() ? mesh.region(t) : 0) << '\n';
+  for (Index t = 0; t < mesh.T.rows(); ++t)
+    out << (mesh.region.size() == mesh.T.rows() ? mesh.region(t) : 0) << '\n';
   out.close();
   if (!out) throw Error("write_vtk_ascii: failed writing '" + path + "'");
 }

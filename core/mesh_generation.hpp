@@ -22,9 +22,9 @@ namespace softinv {
 /// Box / beam [0, lx] × [0, ly] × [0, lz], mm; region 0. Defaults: the bar of the fingers example
 /// (180 long, 35 × 35 section; the reference bar.vtk has 445 nodes).
 struct BoxParams {
-  double lx = 180.0;  ///< length along x, mm
-  double ly = 35.0;   ///< width along y, mm
-  double lz = 35.0;   ///< height along z, mm
+  double lx = 180.0;                            ///< length along x, mm
+  double ly = 35.0;                             ///< width along y, mm
+  double lz = 35.0;                             ///< height along z, mm
   static constexpr double default_size = 10.0;  ///< h giving ~reference_nodes, mm
   static constexpr Index reference_nodes = 445;
 };
@@ -43,15 +43,15 @@ struct RingParams {
 /// width notch_width and cuts the radius r(z) down to (1 − notch_depth) · r(z). The hollow centre is a
 /// through hole of radius hollow · r(z) (0: solid).
 struct TrunkParams {
-  double length = 195.0;       ///< along +z, mm
-  double base_radius = 17.5;   ///< radius at z = 0, mm
-  double tip_radius = 7.0;     ///< radius at z = length, mm
-  int notch_count = 10;        ///< number of notches (0: none)
-  double first_notch = 15.0;   ///< z of the first notch's centre, mm
-  double notch_pitch = 17.5;   ///< axial distance between notch centres, mm
-  double notch_width = 6.0;    ///< axial width of a notch, mm
-  double notch_depth = 0.35;   ///< fraction of the local radius removed by a notch, in (0, 1)
-  double hollow = 0.0;         ///< hollow radius as a fraction of the local radius, in [0, 1 − notch_depth)
+  double length = 195.0;      ///< along +z, mm
+  double base_radius = 17.5;  ///< radius at z = 0, mm
+  double tip_radius = 7.0;    ///< radius at z = length, mm
+  int notch_count = 10;       ///< number of notches (0: none)
+  double first_notch = 15.0;  ///< z of the first notch's centre, mm
+  double notch_pitch = 17.5;  ///< axial distance between notch centres, mm
+  double notch_width = 6.0;   ///< axial width of a notch, mm
+  double notch_depth = 0.35;  ///< fraction of the local radius removed by a notch, in (0, 1)
+  double hollow = 0.0;        ///< hollow radius as a fraction of the local radius, in [0, 1 − notch_depth)
   static constexpr double default_size = 7.6;
   static constexpr Index reference_nodes = 709;  ///< trunk.vtk
 };

@@ -41,7 +41,8 @@ double tet_volume_sum(const TetMesh& m, int region = -1) {
 /// Divergence theorem with F = x / 3: the volume enclosed by triangles F is Σ a · (b × c) / 6.
 double enclosed_volume(const TetMesh& m, const Eigen::MatrixX3i& F) {
   double sum = 0.0;
-  for (Index f = 0; f < F.rows(); ++f) sum += row(m, F(f, 0)).dot(row(m, F(f, 1)).cross(row(m, F(f, 2)))) / 6.0;
+  for (Index f = 0; f < F.rows(); ++f)
+    sum += row(m, F(f, 0)).dot(row(m, F(f, 1)).cross(row(m, F(f, 2)))) / 6.0;
   return sum;
 }
 
@@ -70,9 +71,9 @@ double min_quality(const TetMesh& m) {
 struct ShapeCase {
   std::string name;
   ShapeParams params;
-  double volume;     ///< analytic volume, mm³
-  double rel_tol;    ///< allowed relative volume error at the default size (see make_cases)
-  double min_q;      ///< lower bound on tet_quality at the default size
+  double volume;   ///< analytic volume, mm³
+  double rel_tol;  ///< allowed relative volume error at the default size (see make_cases)
+  double min_q;    ///< lower bound on tet_quality at the default size
 };
 
 /// Icosahedron of circumradius R: edge a = 4R / √(10 + 2√5), volume 5 (3 + √5) a³ / 12.
@@ -139,7 +140,8 @@ TEST_P(GeneratedShape, DefaultSizeMatchesPaperNodeCount) {
   const ShapeCase& c = GetParam();
   const TetMesh& m = default_mesh(c);
   const double ref = static_cast<double>(reference_node_count(c.params));
-  EXPECT_NEAR(static_cast<double>(m.num_nodes()) / ref, 1.0, kNodeCountRel) << c.name << ": " << m.num_nodes();
+  EXPECT_NEAR(static_cast<double>(m.num_nodes()) / ref, 1.0, kNodeCountRel)
+      << c.name << ": " << m.num_nodes();
 }
 
 TEST_P(GeneratedShape, VolumePositiveTetsClosedOutwardSurface) {
