@@ -81,8 +81,27 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
   std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
 }
 
+/// When the total normal force row is violated: the unvisited inactive contact of smallest gap δn.
+Index closest_inactive_contact(const Problem& p, const Workspace& ws, const std::set<std::vector<std::uint8_t>>& visited) {
+  const Index na = p.n_actuators;
+  const Eigen::VectorXd& x = ws.qp_result.x;
+  if (!(ws.qp.C.row(na).dot(x) < ws.qp.c_lower[na])) return -1;
+  Index best = -1;
+  double gap = std::numeric_limits<double>::infinity();
+  for (Index i = 0; i < p.n_contacts; ++i) {
+    std::vector<std::uint8_t> flipped = ws.sticking;
+    flipped[static_cast<std::size_t>(i)] ^= 1;
+    if (ws.sticking[static_cast<std::size_t>(i)] || visited.count(flipped)) continue;
+    const Index row = na + 1 + 3 * i;
+    const double g = ws.qp.C.row(row).dot(x) - ws.qp.c_lower[row];
+    if (g < gap) gap = g, best = i;
+  }
+  return best;
+}
+
 /// The contact whose mode is most violated at the least infeasible point of a failed piece: an inactive
-/// one with δn < 0 or a sticking one with δ ≠ 0 or λn < 0; -1 if none.
+/// one with δn < 0 or a sticking one with δ ≠ 0 or λn < 0; else, if Σ λn is short, the closest inactive
+/// contact; -1 if none.
 Index most_violated_contact(const Problem& p, const Workspace& ws, const std::set<std::vector<std::uint8_t>>& visited) {
   const Index na = p.n_actuators;
   const Eigen::VectorXd& x = ws.qp_result.x;
@@ -102,7 +121,7 @@ Index most_violated_contact(const Problem& p, const Workspace& ws, const std::se
     if (ws.sticking[static_cast<std::size_t>(i)]) v = std::max(v, -x[na + 3 * i] / std::max(x.lpNorm<Eigen::Infinity>(), 1e-300));
     if (v > worst) worst = v, best = i;
   }
-  return best;
+  return best >= 0 ? best : closest_inactive_contact(p, ws, visited);
 }
 
 /// The first piece: the Gauss-Seidel modes; if their QP is infeasible, the most violated contact is

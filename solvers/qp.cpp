@@ -67,6 +67,7 @@ class ActiveSet {
   void scatter_step();
   void take_step();
   bool drop_violated_multiplier();
+  bool curvature_is_nonnegative();
   void add_row_if_independent(Index i, Active state, MatrixXd& basis, Index& k);
 
   const Problem& p_;
@@ -188,6 +189,24 @@ bool ActiveSet::factorise() {
   for (Index b = 0; b < nF; ++b) ws_.xf[b] = ws_.grad[F[static_cast<std::size_t>(b)]];
   ws_.gz.noalias() = ws_.Z.rightCols(nF - k).transpose() * ws_.xf;
   return true;
+}
+
+/// At a KKT point: no negative curvature on the working set's null space (else a saddle, not a minimum).
+bool ActiveSet::curvature_is_nonnegative() {
+  const auto& F = ws_.free_vars;
+  const auto nF = static_cast<Index>(F.size()), nz = nF - static_cast<Index>(ws_.active_rows.size());
+  if (nz == 0 || zero_hessian_) return true;
+  const auto Z = ws_.Z.rightCols(nz);
+  ws_.HF.resize(nF, nF);
+  for (Index b = 0; b < nF; ++b) {
+    for (Index a = 0; a < nF; ++a) ws_.HF(a, b) = p_.H(F[static_cast<std::size_t>(a)], F[static_cast<std::size_t>(b)]);
+  }
+  ws_.HZ.noalias() = ws_.HF * Z;
+  ws_.Hz.noalias() = Z.transpose() * ws_.HZ;
+  ws_.Hz.diagonal().array() += curvature_tol_;  // zero curvature is allowed: the shift keeps it positive
+  if (Eigen::LLT<MatrixXd>(ws_.Hz).info() == Eigen::Success) return true;
+  ws_.Hz.diagonal().array() -= curvature_tol_;
+  return Eigen::SelfAdjointEigenSolver<MatrixXd>(ws_.Hz, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() >= -curvature_tol_;
 }
 
 /// Newton step on the reduced Hessian, or a descending ray where it is singular. False: indefinite.
@@ -333,7 +352,7 @@ void ActiveSet::iterate(int max_iterations) {
       continue;
     }
     if (!drop_violated_multiplier()) {
-      r_.status = Status::solved;
+      r_.status = curvature_is_nonnegative() ? Status::solved : Status::indefinite;
       return;
     }
     ++r_.iterations;
