@@ -8,6 +8,9 @@ namespace softinv::app {
 
 void add_static_command(CLI::App& app);    // cmd_static.cpp: softinv static
 void add_simulate_command(CLI::App& app);  // cmd_simulate.cpp: softinv simulate
+void add_qpcc_command(CLI::App& app);      // cmd_qpcc.cpp: softinv qpcc
+void add_backends_command(CLI::App& app);    // cmd_backends.cpp: softinv backends
+void add_compliance_command(CLI::App& app);  // cmd_compliance.cpp: softinv compliance
 /// cmd_mesh.cpp: softinv mesh (with `mesh info`); returns the `mesh` subcommand for further subcommands.
 CLI::App& add_mesh_command(CLI::App& app);
 void add_mesh_generate_command(CLI::App& mesh);  // cmd_mesh_generate.cpp: softinv mesh generate

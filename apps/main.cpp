@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   softinv::app::add_static_command(app);
   softinv::app::add_simulate_command(app);
+  softinv::app::add_qpcc_command(app);
+  softinv::app::add_backends_command(app);
+  softinv::app::add_compliance_command(app);
   softinv::app::add_mesh_command(app);
   // TODO: once add_mesh_generate_command (cmd_mesh_generate.cpp) exists, replace the line above with
   //   auto& mesh = softinv::app::add_mesh_command(app); softinv::app::add_mesh_generate_command(mesh);
