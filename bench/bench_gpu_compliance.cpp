@@ -5,8 +5,10 @@
 ///     cup-sized box (3675 DoFs), 50 random rows each: about 5,800 DoFs in two bodies, 100 rows;
 ///   - Box6k: one body of 6,000 DoFs, 100 rows (the size of the dense PyTorch measurements of the issue);
 ///   - Box60k: one body of 60,858 DoFs, 100 rows (gpu-dense is left out: 30 GB dense, seconds per step).
-/// Each iteration is one step: factorize + compliance for each body. Counters: the backends' own phase
-/// timings (ms, device synchronised), averaged over the iterations.
+/// Each iteration is one step: factorize + compliance for each body, one body after the other, or (the
+/// `/threads` variants) each body on its own host thread, so that the bodies' streams overlap on the GPU.
+/// Counters: the backends' own phase timings (ms, device synchronised, summed over bodies), averaged over
+/// the iterations; with threads their sum exceeds the step's wall time.
 /// Run: bench_gpu_compliance --benchmark_format=json --benchmark_out=gpu.json
 
 #include <benchmark/benchmark.h>
@@ -14,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/compliance_backend.hpp"
@@ -58,9 +61,10 @@ const Scene& scene(const std::string& name) {
   return it->second;
 }
 
-void bench_step(benchmark::State& state, const std::string& scene_name, BackendKind kind) {
+void bench_step(benchmark::State& state, const std::string& scene_name, BackendKind kind, bool threads) {
   std::string why;
-  if ((kind == BackendKind::GpuSparse || kind == BackendKind::GpuDense) && !softinv::gpu::device_available(&why)) {
+  if ((kind == BackendKind::GpuSparse || kind == BackendKind::GpuDense) &&
+      !softinv::gpu::device_available(&why)) {
     state.SkipWithError(("no device: " + why).c_str());
     return;
   }
@@ -73,14 +77,23 @@ void bench_step(benchmark::State& state, const std::string& scene_name, BackendK
     backends.back()->factorize(body.A);  // warm-up: first-call set-up (SpSM analysis, handles) stays out
     dofs += body.A.rows();
   }
-  Eigen::MatrixXd W;
   double factorize_ms = 0.0;
   double compliance_ms = 0.0;
+  std::vector<Eigen::MatrixXd> Ws(backends.size());
+  const auto step = [&](std::size_t b) {
+    backends[b]->factorize(s.bodies[b].A);
+    backends[b]->compliance(s.rows[b], Ws[b]);
+  };
   for (auto _ : state) {
+    if (threads) {
+      std::vector<std::thread> workers;
+      for (std::size_t b = 0; b < backends.size(); ++b) workers.emplace_back(step, b);
+      for (auto& w : workers) w.join();
+    } else {
+      for (std::size_t b = 0; b < backends.size(); ++b) step(b);
+    }
     for (std::size_t b = 0; b < backends.size(); ++b) {
-      backends[b]->factorize(s.bodies[b].A);
-      backends[b]->compliance(s.rows[b], W);
-      benchmark::DoNotOptimize(W.data());
+      benchmark::DoNotOptimize(Ws[b].data());
       factorize_ms += backends[b]->timings().factorize_ms;
       compliance_ms += backends[b]->timings().compliance_ms;
     }
@@ -94,22 +107,28 @@ void bench_step(benchmark::State& state, const std::string& scene_name, BackendK
 }
 
 void register_all() {
-  const BackendKind all[] = {BackendKind::CpuRef, BackendKind::Cpu, BackendKind::GpuSparse, BackendKind::GpuDense};
+  const BackendKind all[] = {BackendKind::CpuRef, BackendKind::Cpu, BackendKind::GpuSparse,
+                             BackendKind::GpuDense};
   for (const char* scene_name : {"TrunkAndCup", "Box6k", "Box60k"}) {
     const bool large = std::string(scene_name) == "Box60k";
-    for (const BackendKind kind : all) {
-      if (large && kind == BackendKind::GpuDense) continue;
-      const std::string name = std::string("Step/") + scene_name + "/" + std::string(softinv::backend_kind_name(kind));
-      auto* b = benchmark::RegisterBenchmark(name.c_str(), [scene_name, kind](benchmark::State& state) {
-        bench_step(state, scene_name, kind);
-      });
-      b->Unit(benchmark::kMillisecond)->UseRealTime();
-      if (large) {
-        b->Iterations(kind == BackendKind::CpuRef ? 1 : 5);
-      } else {
-        b->MinTime(kind == BackendKind::CpuRef ? 0.2 : 0.5);
+    const bool two_bodies = std::string(scene_name) == "TrunkAndCup";
+    for (const BackendKind kind : all)
+      for (const bool threads : {false, true}) {
+        if (large && kind == BackendKind::GpuDense) continue;
+        if (threads && !two_bodies) continue;
+        const std::string name = std::string("Step/") + scene_name + "/" +
+                                 std::string(softinv::backend_kind_name(kind)) + (threads ? "/threads" : "");
+        auto* b =
+            benchmark::RegisterBenchmark(name.c_str(), [scene_name, kind, threads](benchmark::State& state) {
+              bench_step(state, scene_name, kind, threads);
+            });
+        b->Unit(benchmark::kMillisecond)->UseRealTime();
+        if (large) {
+          b->Iterations(kind == BackendKind::CpuRef ? 1 : 5);
+        } else {
+          b->MinTime(kind == BackendKind::CpuRef ? 0.2 : 0.5);
+        }
       }
-    }
   }
 }
 

@@ -44,8 +44,8 @@ class DeviceCsr {
 /// @param[in]  Y        (n × m) device matrix, column-major, leading dimension ld
 /// @param[out] W        (m × m) resized
 /// @param      W_device, W_host  workspaces (grow as needed)
-void syrk_to_host(const GpuContext& ctx, const double* Y, Index n, Index m, Index ld, DeviceBuffer<double>& W_device,
-                  PinnedBuffer<double>& W_host, Eigen::MatrixXd& W);
+void syrk_to_host(const GpuContext& ctx, const double* Y, Index n, Index m, Index ld,
+                  DeviceBuffer<double>& W_device, PinnedBuffer<double>& W_host, Eigen::MatrixXd& W);
 
 /// Milliseconds elapsed since `start` on the steady clock.
 inline double elapsed_ms(std::chrono::steady_clock::time_point start) {

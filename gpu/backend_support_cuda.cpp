@@ -15,22 +15,23 @@ void check_system_matrix(const SparseMatrix& A, const char* backend) {
     throw InvalidArgument(std::string(backend) + ": expected a non-empty square system matrix, got " +
                           std::to_string(A.rows()) + " × " + std::to_string(A.cols()));
   if (!A.isCompressed())
-    throw InvalidArgument(std::string(backend) + ": expected a compressed system matrix (call makeCompressed())");
+    throw InvalidArgument(std::string(backend) +
+                          ": expected a compressed system matrix (call makeCompressed())");
 }
 
 void check_same_pattern(const SparseMatrix& A, Index n, Index nnz, const char* backend) {
   if (n == 0) throw InvalidArgument(std::string(backend) + ": expected analyze() before factorize()");
   if (A.rows() != n || A.cols() != n || A.nonZeros() != nnz)
-    throw InvalidArgument(std::string(backend) + ": expected the analysed pattern (" + std::to_string(n) + " × " +
-                          std::to_string(n) + ", " + std::to_string(nnz) + " entries), got " +
+    throw InvalidArgument(std::string(backend) + ": expected the analysed pattern (" + std::to_string(n) +
+                          " × " + std::to_string(n) + ", " + std::to_string(nnz) + " entries), got " +
                           std::to_string(A.rows()) + " × " + std::to_string(A.cols()) + ", " +
                           std::to_string(A.nonZeros()) + " entries");
 }
 
 void check_size(const char* what, Index size, Index expected, const char* backend) {
   if (size != expected)
-    throw InvalidArgument(std::string(backend) + ": expected " + what + " of size " + std::to_string(expected) +
-                          ", got " + std::to_string(size));
+    throw InvalidArgument(std::string(backend) + ": expected " + what + " of size " +
+                          std::to_string(expected) + ", got " + std::to_string(size));
 }
 
 void check_finite(const double* values, Index count, const char* what, const char* backend) {
@@ -49,8 +50,8 @@ void DeviceCsr::upload(const SparseRowMatrix& H, cudaStream_t stream) {
   values_.upload(H.valuePtr(), nnz, stream);
 }
 
-void syrk_to_host(const GpuContext& ctx, const double* Y, Index n, Index m, Index ld, DeviceBuffer<double>& W_device,
-                  PinnedBuffer<double>& W_host, Eigen::MatrixXd& W) {
+void syrk_to_host(const GpuContext& ctx, const double* Y, Index n, Index m, Index ld,
+                  DeviceBuffer<double>& W_device, PinnedBuffer<double>& W_host, Eigen::MatrixXd& W) {
   W.resize(m, m);
   if (m == 0) return;
   const auto count = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);
@@ -61,8 +62,8 @@ void syrk_to_host(const GpuContext& ctx, const double* Y, Index n, Index m, Inde
   SOFTINV_GPU_CHECK(cublasDsyrk(ctx.cublas(), CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_T, static_cast<int>(m),
                                 static_cast<int>(n), &one, Y, static_cast<int>(ld), &zero, W_device.data(),
                                 static_cast<int>(m)));
-  SOFTINV_GPU_CHECK(cudaMemcpyAsync(W_host.data(), W_device.data(), count * sizeof(double), cudaMemcpyDeviceToHost,
-                                    ctx.stream()));
+  SOFTINV_GPU_CHECK(cudaMemcpyAsync(W_host.data(), W_device.data(), count * sizeof(double),
+                                    cudaMemcpyDeviceToHost, ctx.stream()));
   ctx.synchronize();
   W = Eigen::Map<const Eigen::MatrixXd>(W_host.data(), m, m);
   for (Index j = 1; j < m; ++j)  // SYRK filled the lower triangle

@@ -18,7 +18,8 @@ const char* cusolver_status_text(cusolverStatus_t status);
 /// @param[in] status  return value of a CUDA runtime call
 /// @param[in] call    the call's source text, for the message
 inline void check(cudaError_t status, const char* call) {
-  if (status != cudaSuccess) throw CudaError("CUDA runtime", call, static_cast<int>(status), cudaGetErrorString(status));
+  if (status != cudaSuccess)
+    throw CudaError("CUDA runtime", call, static_cast<int>(status), cudaGetErrorString(status));
 }
 
 inline void check(cusparseStatus_t status, const char* call) {
@@ -41,5 +42,6 @@ inline void check_launch(const char* kernel) { check(cudaGetLastError(), kernel)
 
 }  // namespace softinv::gpu
 
-/// Checks a CUDA / cuSPARSE / cuBLAS / cuSOLVER call, naming it in the error: forwards to softinv::gpu::check.
+/// Checks a CUDA / cuSPARSE / cuBLAS / cuSOLVER call, naming it in the error: forwards to
+/// softinv::gpu::check.
 #define SOFTINV_GPU_CHECK(call) ::softinv::gpu::check((call), #call)

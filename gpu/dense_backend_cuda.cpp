@@ -41,7 +41,7 @@ class DenseBackend final : public ComplianceBackend {
   DeviceBuffer<double> L_;                  // (n × n) A, then its Cholesky factor in the lower triangle
   DeviceBuffer<double> work_;               // potrf workspace
   DeviceBuffer<int> info_;
-  DeviceBuffer<double> rhs_;                // (n × m) Hᵀ, then L⁻¹ Hᵀ
+  DeviceBuffer<double> rhs_;  // (n × m) Hᵀ, then L⁻¹ Hᵀ
   DeviceBuffer<double> W_device_;
   PinnedBuffer<double> W_host_;
   DeviceCsr H_;
@@ -59,8 +59,9 @@ void DenseBackend::analyze(const SparseMatrix& A) {
   const double need = 8.0 * static_cast<double>(n) * static_cast<double>(n);
   if (need > 0.8 * static_cast<double>(free_bytes))
     throw InvalidArgument(std::string(kName) + ": expected a body whose dense matrix fits the device (" +
-                          std::to_string(free_bytes >> 20) + " MiB free), got n = " + std::to_string(n) + " (" +
-                          std::to_string(static_cast<long long>(need / 1048576.0)) + " MiB); use gpu-sparse");
+                          std::to_string(free_bytes >> 20) + " MiB free), got n = " + std::to_string(n) +
+                          " (" + std::to_string(static_cast<long long>(need / 1048576.0)) +
+                          " MiB); use gpu-sparse");
   std::vector<std::int64_t> index(static_cast<std::size_t>(A.nonZeros()));
   for (Index j = 0; j < n; ++j)
     for (Index k = A.outerIndexPtr()[j]; k < A.outerIndexPtr()[j + 1]; ++k)
@@ -86,7 +87,8 @@ void DenseBackend::factorize(const SparseMatrix& A) {
   factorized_ = false;
   const auto n = static_cast<int>(n_);
   values_.upload(A.valuePtr(), static_cast<std::size_t>(nnz_), ctx_.stream());
-  SOFTINV_GPU_CHECK(cudaMemsetAsync(L_.data(), 0, sizeof(double) * static_cast<std::size_t>(n_ * n_), ctx_.stream()));
+  SOFTINV_GPU_CHECK(
+      cudaMemsetAsync(L_.data(), 0, sizeof(double) * static_cast<std::size_t>(n_ * n_), ctx_.stream()));
   scatter_values(values_.data(), dense_index_.data(), nnz_, L_.data(), ctx_.stream());
   SOFTINV_GPU_CHECK(cusolverDnDpotrf(ctx_.cusolver(), CUBLAS_FILL_MODE_LOWER, n, L_.data(), n, work_.data(),
                                      static_cast<int>(work_.capacity()), info_.data()));
@@ -94,15 +96,17 @@ void DenseBackend::factorize(const SparseMatrix& A) {
   SOFTINV_GPU_CHECK(cudaMemcpyAsync(&info, info_.data(), sizeof(int), cudaMemcpyDeviceToHost, ctx_.stream()));
   ctx_.synchronize();
   if (info != 0)
-    throw NumericalError(std::string(kName) + ": the system matrix is not positive definite (cuSOLVER potrf: "
-                                              "leading minor " + std::to_string(info) + " of " +
-                         std::to_string(n_) + " is not positive)");
+    throw NumericalError(std::string(kName) +
+                         ": the system matrix is not positive definite (cuSOLVER potrf: "
+                         "leading minor " +
+                         std::to_string(info) + " of " + std::to_string(n_) + " is not positive)");
   factorized_ = true;
   timings_.factorize_ms = elapsed_ms(start);
 }
 
 void DenseBackend::check_factorized() const {
-  if (!factorized_) throw InvalidArgument(std::string(kName) + ": expected factorize() before solving, got none");
+  if (!factorized_)
+    throw InvalidArgument(std::string(kName) + ": expected factorize() before solving, got none");
 }
 
 void DenseBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
@@ -111,8 +115,8 @@ void DenseBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   check_size("a right-hand side", b.size(), n_, kName);
   const auto n = static_cast<int>(n_);
   rhs_.upload(b.data(), static_cast<std::size_t>(n_), ctx_.stream());
-  SOFTINV_GPU_CHECK(cusolverDnDpotrs(ctx_.cusolver(), CUBLAS_FILL_MODE_LOWER, n, 1, L_.data(), n, rhs_.data(), n,
-                                     info_.data()));
+  SOFTINV_GPU_CHECK(cusolverDnDpotrs(ctx_.cusolver(), CUBLAS_FILL_MODE_LOWER, n, 1, L_.data(), n, rhs_.data(),
+                                     n, info_.data()));
   x.resize(n_);
   SOFTINV_GPU_CHECK(cudaMemcpyAsync(x.data(), rhs_.data(), sizeof(double) * static_cast<std::size_t>(n_),
                                     cudaMemcpyDeviceToHost, ctx_.stream()));
@@ -134,8 +138,8 @@ void DenseBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
   if (m > 0) {
     const double one = 1.0;
     SOFTINV_GPU_CHECK(cublasDtrsm(ctx_.cublas(), CUBLAS_SIDE_LEFT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N,
-                                  CUBLAS_DIAG_NON_UNIT, static_cast<int>(n_), static_cast<int>(m), &one, L_.data(),
-                                  static_cast<int>(n_), rhs_.data(), static_cast<int>(n_)));
+                                  CUBLAS_DIAG_NON_UNIT, static_cast<int>(n_), static_cast<int>(m), &one,
+                                  L_.data(), static_cast<int>(n_), rhs_.data(), static_cast<int>(n_)));
   }
   syrk_to_host(ctx_, rhs_.data(), n_, m, n_, W_device_, W_host_, W);
   timings_.compliance_ms = elapsed_ms(start);

@@ -16,18 +16,30 @@ namespace softinv::gpu {
 
 const char* cusolver_status_text(cusolverStatus_t status) {
   switch (status) {
-    case CUSOLVER_STATUS_SUCCESS: return "success";
-    case CUSOLVER_STATUS_NOT_INITIALIZED: return "not initialized";
-    case CUSOLVER_STATUS_ALLOC_FAILED: return "allocation failed";
-    case CUSOLVER_STATUS_INVALID_VALUE: return "invalid value";
-    case CUSOLVER_STATUS_ARCH_MISMATCH: return "architecture mismatch";
-    case CUSOLVER_STATUS_EXECUTION_FAILED: return "execution failed";
-    case CUSOLVER_STATUS_INTERNAL_ERROR: return "internal error";
-    case CUSOLVER_STATUS_MATRIX_TYPE_NOT_SUPPORTED: return "matrix type not supported";
-    case CUSOLVER_STATUS_NOT_SUPPORTED: return "not supported";
-    case CUSOLVER_STATUS_ZERO_PIVOT: return "zero pivot";
-    case CUSOLVER_STATUS_INVALID_WORKSPACE: return "invalid workspace";
-    default: return "other cuSOLVER status";
+    case CUSOLVER_STATUS_SUCCESS:
+      return "success";
+    case CUSOLVER_STATUS_NOT_INITIALIZED:
+      return "not initialized";
+    case CUSOLVER_STATUS_ALLOC_FAILED:
+      return "allocation failed";
+    case CUSOLVER_STATUS_INVALID_VALUE:
+      return "invalid value";
+    case CUSOLVER_STATUS_ARCH_MISMATCH:
+      return "architecture mismatch";
+    case CUSOLVER_STATUS_EXECUTION_FAILED:
+      return "execution failed";
+    case CUSOLVER_STATUS_INTERNAL_ERROR:
+      return "internal error";
+    case CUSOLVER_STATUS_MATRIX_TYPE_NOT_SUPPORTED:
+      return "matrix type not supported";
+    case CUSOLVER_STATUS_NOT_SUPPORTED:
+      return "not supported";
+    case CUSOLVER_STATUS_ZERO_PIVOT:
+      return "zero pivot";
+    case CUSOLVER_STATUS_INVALID_WORKSPACE:
+      return "invalid workspace";
+    default:
+      return "other cuSOLVER status";
   }
 }
 
@@ -55,8 +67,8 @@ std::string device_description() {
   SOFTINV_GPU_CHECK(cudaGetDeviceProperties(&prop, device));
   const double gib = static_cast<double>(prop.totalGlobalMem) / (1024.0 * 1024.0 * 1024.0);
   std::ostringstream text;
-  text << prop.name << ", " << prop.multiProcessorCount << " SMs, " << std::fixed << std::setprecision(1) << gib
-       << " GiB, compute capability " << prop.major << "." << prop.minor;
+  text << prop.name << ", " << prop.multiProcessorCount << " SMs, " << std::fixed << std::setprecision(1)
+       << gib << " GiB, compute capability " << prop.major << "." << prop.minor;
   return text.str();
 }
 

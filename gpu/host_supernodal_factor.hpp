@@ -15,15 +15,15 @@ namespace softinv::gpu {
 /// maps onto them through `csc_source` and `csr_source` (indices into Lx).
 struct FactorPattern {
   Index n = 0;
-  std::vector<std::int32_t> perm;        ///< (n) fill-reducing permutation
-  std::vector<std::int32_t> perm_inv;    ///< (n) perm_inv[perm[i]] = i
-  std::vector<std::int32_t> csc_col_ptr; ///< (n + 1) L by columns (equivalently Lᵀ by rows)
-  std::vector<std::int32_t> csc_row;     ///< (nnz) row of each entry of L in column order
-  std::vector<std::int32_t> csc_source;  ///< (nnz) index into Lx of each entry in column order
-  std::vector<std::int32_t> csr_row_ptr; ///< (n + 1) L by rows
-  std::vector<std::int32_t> csr_col;     ///< (nnz) column of each entry of L in row order
-  std::vector<std::int32_t> csr_source;  ///< (nnz) index into Lx of each entry in row order
-  std::size_t supernodal_size = 0;       ///< length of Lx
+  std::vector<std::int32_t> perm;         ///< (n) fill-reducing permutation
+  std::vector<std::int32_t> perm_inv;     ///< (n) perm_inv[perm[i]] = i
+  std::vector<std::int32_t> csc_col_ptr;  ///< (n + 1) L by columns (equivalently Lᵀ by rows)
+  std::vector<std::int32_t> csc_row;      ///< (nnz) row of each entry of L in column order
+  std::vector<std::int32_t> csc_source;   ///< (nnz) index into Lx of each entry in column order
+  std::vector<std::int32_t> csr_row_ptr;  ///< (n + 1) L by rows
+  std::vector<std::int32_t> csr_col;      ///< (nnz) column of each entry of L in row order
+  std::vector<std::int32_t> csr_source;   ///< (nnz) index into Lx of each entry in row order
+  std::size_t supernodal_size = 0;        ///< length of Lx
 };
 
 /// CHOLMOD supernodal Cholesky of an SPD matrix, on the host.

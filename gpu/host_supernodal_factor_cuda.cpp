@@ -49,8 +49,8 @@ void build_csr(FactorPattern& f) {
   f.csr_source.resize(nnz);
   std::vector<std::int32_t> next(f.csr_row_ptr.begin(), f.csr_row_ptr.end() - 1);
   for (std::size_t j = 0; j < n; ++j)
-    for (auto k = static_cast<std::size_t>(f.csc_col_ptr[j]); k < static_cast<std::size_t>(f.csc_col_ptr[j + 1]);
-         ++k) {
+    for (auto k = static_cast<std::size_t>(f.csc_col_ptr[j]);
+         k < static_cast<std::size_t>(f.csc_col_ptr[j + 1]); ++k) {
       const auto dst = static_cast<std::size_t>(next[static_cast<std::size_t>(f.csc_row[k])]++);
       f.csr_col[dst] = static_cast<std::int32_t>(j);  // columns come in increasing order: rows stay sorted
       f.csr_source[dst] = f.csc_source[k];
@@ -103,9 +103,11 @@ FactorPattern HostSupernodalFactor::analyze(const SparseMatrix& A) {
   cholmod_sparse view = upper_view(A);
   impl_->L = cholmod_analyze(&view, &impl_->common);
   if (impl_->L == nullptr || impl_->common.status < CHOLMOD_OK)
-    throw NumericalError("gpu-sparse: CHOLMOD analysis failed (status " + std::to_string(impl_->common.status) + ")");
+    throw NumericalError("gpu-sparse: CHOLMOD analysis failed (status " +
+                         std::to_string(impl_->common.status) + ")");
   const cholmod_factor& L = *impl_->L;
-  if (L.is_super == 0) throw NumericalError("gpu-sparse: expected a supernodal CHOLMOD analysis, got a simplicial one");
+  if (L.is_super == 0)
+    throw NumericalError("gpu-sparse: expected a supernodal CHOLMOD analysis, got a simplicial one");
   if (L.xsize > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
     throw InvalidArgument("gpu-sparse: expected a factor of fewer than 2^31 values (32-bit indices), got " +
                           std::to_string(L.xsize));
@@ -114,7 +116,8 @@ FactorPattern HostSupernodalFactor::analyze(const SparseMatrix& A) {
   const auto* perm = static_cast<const int*>(L.Perm);
   f.perm.assign(perm, perm + f.n);
   f.perm_inv.resize(f.perm.size());
-  for (std::size_t i = 0; i < f.perm.size(); ++i) f.perm_inv[static_cast<std::size_t>(f.perm[i])] = static_cast<std::int32_t>(i);
+  for (std::size_t i = 0; i < f.perm.size(); ++i)
+    f.perm_inv[static_cast<std::size_t>(f.perm[i])] = static_cast<std::int32_t>(i);
   f.supernodal_size = L.xsize;
   build_csc(L, f);
   build_csr(f);

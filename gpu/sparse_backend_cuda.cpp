@@ -120,8 +120,10 @@ void SparseBackend::factorize(const SparseMatrix& A) {
   host_factor_.factorize(A);
   spread_factor_values();
   if (solve_lower_ == nullptr) {  // first factor of this pattern: analyse with real values
-    solve_lower_ = std::make_unique<TriangularSolve>(ctx_.cusparse(), *lower_, 1, vec_a_.data(), vec_b_.data());
-    solve_upper_ = std::make_unique<TriangularSolve>(ctx_.cusparse(), *upper_, 1, vec_b_.data(), vec_a_.data());
+    solve_lower_ =
+        std::make_unique<TriangularSolve>(ctx_.cusparse(), *lower_, 1, vec_a_.data(), vec_b_.data());
+    solve_upper_ =
+        std::make_unique<TriangularSolve>(ctx_.cusparse(), *upper_, 1, vec_b_.data(), vec_a_.data());
   } else {
     solve_lower_->update_values();
     solve_upper_->update_values();
@@ -134,7 +136,8 @@ void SparseBackend::factorize(const SparseMatrix& A) {
 
 void SparseBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const auto start = std::chrono::steady_clock::now();
-  if (!factorized_) throw InvalidArgument(std::string(kName) + ": expected factorize() before solve(), got none");
+  if (!factorized_)
+    throw InvalidArgument(std::string(kName) + ": expected factorize() before solve(), got none");
   check_size("a right-hand side", b.size(), n_, kName);
   double* staged = vec_host_.data();
   for (Index i = 0; i < n_; ++i) staged[i] = b[perm_[static_cast<std::size_t>(i)]];  // P b
@@ -161,7 +164,8 @@ void SparseBackend::prepare_compliance_solve(Index columns) {
 
 void SparseBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
   const auto start = std::chrono::steady_clock::now();
-  if (!factorized_) throw InvalidArgument(std::string(kName) + ": expected factorize() before compliance(), got none");
+  if (!factorized_)
+    throw InvalidArgument(std::string(kName) + ": expected factorize() before compliance(), got none");
   check_size("a Jacobian with a number of columns", H.cols(), n_, kName);
   const Index m = H.rows();
   if (m == 0) {
@@ -173,7 +177,8 @@ void SparseBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
   H_.upload(H, ctx_.stream());
   const auto count = static_cast<std::size_t>(n_) * static_cast<std::size_t>(columns);
   SOFTINV_GPU_CHECK(cudaMemsetAsync(rhs_.data(), 0, sizeof(double) * count, ctx_.stream()));
-  scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), perm_inv_.data(), rhs_.data(), n_,
+  scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), perm_inv_.data(), rhs_.data(),
+                          n_,
                           ctx_.stream());  // rhs = P Hᵀ, padded with zero columns
   solve_block_->solve();                   // Y = L⁻¹ P Hᵀ
   syrk_to_host(ctx_, Y_.data(), n_, m, n_, W_device_, W_host_, W);

@@ -8,9 +8,10 @@ namespace softinv::gpu {
 
 namespace {
 [[noreturn]] void not_compiled(const char* what) {
-  throw NotCompiledError(std::string("the ") + what +
-                         " backend was not compiled: configure with -DSOFTINV_CUDA=ON (needs nvcc and the CUDA "
-                         "toolkit) to build gpu/");
+  throw NotCompiledError(
+      std::string("the ") + what +
+      " backend was not compiled: configure with -DSOFTINV_CUDA=ON (needs nvcc and the CUDA "
+      "toolkit) to build gpu/");
 }
 }  // namespace
 

@@ -18,8 +18,8 @@ class TriangularCsr {
   /// @param[in] nnz      stored entries
   /// @param[in] row_ptr, col_index, values  device arrays, (n + 1), (nnz), (nnz)
   /// @param[in] lower    lower (true) or upper (false) triangle; the diagonal is stored, not unit
-  TriangularCsr(std::int64_t n, std::int64_t nnz, std::int32_t* row_ptr, std::int32_t* col_index, double* values,
-                bool lower);
+  TriangularCsr(std::int64_t n, std::int64_t nnz, std::int32_t* row_ptr, std::int32_t* col_index,
+                double* values, bool lower);
   ~TriangularCsr();
   TriangularCsr(const TriangularCsr&) = delete;
   TriangularCsr& operator=(const TriangularCsr&) = delete;
@@ -38,7 +38,8 @@ class TriangularCsr {
 class TriangularSolve {
  public:
   /// Runs cuSPARSE's analysis for T with these buffers; T's values must be the factor's.
-  TriangularSolve(cusparseHandle_t handle, const TriangularCsr& T, std::int64_t columns, double* B, double* C);
+  TriangularSolve(cusparseHandle_t handle, const TriangularCsr& T, std::int64_t columns, double* B,
+                  double* C);
   ~TriangularSolve();
   TriangularSolve(const TriangularSolve&) = delete;
   TriangularSolve& operator=(const TriangularSolve&) = delete;

@@ -29,8 +29,8 @@ TriangularCsr::~TriangularCsr() {
   if (descr_ != nullptr) cusparseDestroySpMat(descr_);  // a destructor does not throw: status unchecked
 }
 
-TriangularSolve::TriangularSolve(cusparseHandle_t handle, const TriangularCsr& T, std::int64_t columns, double* B,
-                                 double* C)
+TriangularSolve::TriangularSolve(cusparseHandle_t handle, const TriangularCsr& T, std::int64_t columns,
+                                 double* B, double* C)
     : handle_(handle), T_(T), columns_(columns) {
   const std::int64_t n = T.order();
   try {
@@ -68,9 +68,9 @@ void TriangularSolve::update_values() {
 }
 
 void TriangularSolve::solve() {
-  SOFTINV_GPU_CHECK(cusparseSpSM_solve(handle_, CUSPARSE_OPERATION_NON_TRANSPOSE, CUSPARSE_OPERATION_NON_TRANSPOSE,
-                                       &kOne, T_.descriptor(), B_, C_, CUDA_R_64F, CUSPARSE_SPSM_ALG_DEFAULT,
-                                       spsm_));
+  SOFTINV_GPU_CHECK(cusparseSpSM_solve(handle_, CUSPARSE_OPERATION_NON_TRANSPOSE,
+                                       CUSPARSE_OPERATION_NON_TRANSPOSE, &kOne, T_.descriptor(), B_, C_,
+                                       CUDA_R_64F, CUSPARSE_SPSM_ALG_DEFAULT, spsm_));
 }
 
 }  // namespace softinv::gpu

@@ -34,7 +34,8 @@ inline Body box_body(int nx, int ny, int nz, double h) {
   for (int k = 0; k <= nz; ++k)
     for (int j = 0; j <= ny; ++j)
       for (int i = 0; i <= nx; ++i) body.mesh.V.row(node(i, j, k)) = h * Vec3(i, j, k);
-  // The 6 tets of the Kuhn subdivision of a cube: paths from corner 0 to corner 7 flipping one axis at a time.
+  // The 6 tets of the Kuhn subdivision of a cube: paths from corner 0 to corner 7 flipping one axis at a
+  // time.
   const int paths[6][3] = {{1, 2, 4}, {1, 4, 2}, {2, 1, 4}, {2, 4, 1}, {4, 1, 2}, {4, 2, 1}};
   body.mesh.T.resize(6 * nx * ny * nz, 4);
   Index t = 0;
@@ -90,7 +91,8 @@ inline std::pair<Eigen::VectorXd, Eigen::VectorXd> random_vectors(Index n, Index
 }
 
 /// factorize (A analysed already), solve, compliance, correct.
-inline Result run_step(ComplianceBackend& backend, const SparseMatrix& A, const SparseRowMatrix& H, unsigned seed) {
+inline Result run_step(ComplianceBackend& backend, const SparseMatrix& A, const SparseRowMatrix& H,
+                       unsigned seed) {
   const auto [b, lambda] = random_vectors(A.rows(), H.rows(), seed);
   Result r;
   backend.factorize(A);
@@ -101,6 +103,8 @@ inline Result run_step(ComplianceBackend& backend, const SparseMatrix& A, const 
 }
 
 /// ‖X − Y‖_F / ‖Y‖_F.
-inline double relative_error(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) { return (X - Y).norm() / Y.norm(); }
+inline double relative_error(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) {
+  return (X - Y).norm() / Y.norm();
+}
 
 }  // namespace softinv::gpu_test

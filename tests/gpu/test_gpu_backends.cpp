@@ -30,10 +30,10 @@ constexpr double kReuseTol = 1.0e3 * kEps;
 
 constexpr Index kRows = 60;  // m > 32: the SpSM block is padded to 64 columns
 
-#define SOFTINV_SKIP_WITHOUT_DEVICE()                         \
-  do {                                                        \
-    std::string why;                                          \
-    if (!gpu::device_available(&why)) GTEST_SKIP() << why;    \
+#define SOFTINV_SKIP_WITHOUT_DEVICE()                      \
+  do {                                                     \
+    std::string why;                                       \
+    if (!gpu::device_available(&why)) GTEST_SKIP() << why; \
   } while (false)
 
 std::unique_ptr<ComplianceBackend> make_gpu(BackendKind kind) {
