@@ -4,5 +4,5 @@ add_library(softinv_core ${SOFTINV_CORE_SOURCES})
 add_library(softinv::core ALIAS softinv_core)
 target_include_directories(softinv_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(softinv_core
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
+  PUBLIC softinv::solvers Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE softinv::gmsh softinv::warnings)

@@ -1,0 +1,262 @@
+#include "core/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "core/collision_mesh.hpp"
+#include "core/collision_surface.hpp"
+#include "core/contact_rows.hpp"
+#include "core/errors.hpp"
+#include "solvers/qpcc_json.hpp"
+
+namespace softinv {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::optional<double> finite_or_none(double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; }
+
+ActuatorLimits limits_of(const Actuator& a) {
+  return std::visit([](const auto& act) { return ActuatorLimits(act.limits()); }, a);
+}
+
+}  // namespace
+
+Simulation::Simulation(Scene& scene, const BackendFactory& backend, const qpcc::Solver& solver, qpcc::Settings settings)
+    : scene_(scene), solver_(solver), settings_(std::move(settings)) {
+  if (!(scene.dt > 0.0)) throw InvalidArgument("Simulation: expected dt > 0, got " + std::to_string(scene.dt));
+  std::vector<Index> dofs;
+  for (int b = 0; b < scene_.num_bodies(); ++b) {
+    if (scene_.is_rigid(b)) {
+      scene_.rigid_points[static_cast<std::size_t>(b) - scene_.deformables.size()].assemble(scene_.dt);
+    } else {
+      scene_.deformables[static_cast<std::size_t>(b)]->assemble(scene_.dt);
+    }
+    backends_.push_back(backend(x_of(b).size()));
+    backends_.back()->analyze(system_matrix(b));
+    dofs.push_back(x_of(b).size());
+  }
+  backend_name_ = backends_.empty() ? "none" : backends_.front()->name();
+  rows_.reset(dofs);
+  H_.resize(dofs.size());
+  const auto x = scene_.positions();
+  for (const auto& a : scene_.actuators) {
+    previous_values_.push_back(std::visit([&](const auto& act) { return act.value(x); }, a));
+  }
+}
+
+const SparseMatrix& Simulation::system_matrix(int b) const {
+  return scene_.is_rigid(b) ? scene_.rigid_points[static_cast<std::size_t>(b) - scene_.deformables.size()].system_matrix()
+                            : scene_.deformables[static_cast<std::size_t>(b)]->system_matrix();
+}
+const Eigen::VectorXd& Simulation::free_rhs(int b) const {
+  return scene_.is_rigid(b) ? scene_.rigid_points[static_cast<std::size_t>(b) - scene_.deformables.size()].free_rhs()
+                            : scene_.deformables[static_cast<std::size_t>(b)]->free_rhs();
+}
+const std::vector<bool>& Simulation::fixed_dofs(int b) const {
+  return scene_.is_rigid(b) ? scene_.rigid_points[static_cast<std::size_t>(b) - scene_.deformables.size()].fixed_dofs()
+                            : scene_.deformables[static_cast<std::size_t>(b)]->fixed_dofs();
+}
+Eigen::VectorXd& Simulation::x_of(int b) {
+  return scene_.is_rigid(b) ? scene_.rigid_points[static_cast<std::size_t>(b) - scene_.deformables.size()].x
+                            : scene_.deformables[static_cast<std::size_t>(b)]->x;
+}
+Eigen::VectorXd& Simulation::v_of(int b) {
+  return scene_.is_rigid(b) ? scene_.rigid_points[static_cast<std::size_t>(b) - scene_.deformables.size()].v
+                            : scene_.deformables[static_cast<std::size_t>(b)]->v;
+}
+
+void Simulation::check_finite(const Eigen::VectorXd& v, const std::string& what, int body) const {
+  for (Index i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      throw NumericalError("step " + std::to_string(step_) + ": non-finite " + what + " of body " +
+                           std::to_string(body) + " at DoF " + std::to_string(i));
+    }
+  }
+}
+
+void Simulation::dump_qpcc_at(int step, std::string path) {
+  dump_step_ = step;
+  dump_path_ = std::move(path);
+}
+
+StepRecord Simulation::step() {
+  const auto t0 = Clock::now();
+  ++step_;
+  StepRecord r;
+  r.step = step_;
+  r.time = step_ * scene_.dt;
+  assemble_phase(r);
+  free_motion_phase(r);
+  collision_phase(r);
+  rows_phase(r);
+  compliance_phase(r);
+  qpcc_phase(r);
+  correction_phase(r);
+  record_phase(r);
+  r.ms.step = ms_since(t0);
+  return r;
+}
+
+void Simulation::assemble_phase(StepRecord& r) {
+  const auto t0 = Clock::now();
+  for (auto& body : scene_.deformables) body->assemble(scene_.dt);
+  for (auto& point : scene_.rigid_points) point.assemble(scene_.dt);
+  r.ms.assembly = ms_since(t0);
+}
+
+void Simulation::free_motion_phase(StepRecord& r) {
+  const int nb = scene_.num_bodies();
+  x_free_.resize(static_cast<std::size_t>(nb));
+  v_free_.resize(static_cast<std::size_t>(nb));
+  Eigen::VectorXd dv;
+  for (int b = 0; b < nb; ++b) {
+    auto t0 = Clock::now();
+    backends_[static_cast<std::size_t>(b)]->factorize(system_matrix(b));
+    r.ms.factorization += ms_since(t0);
+    t0 = Clock::now();
+    backends_[static_cast<std::size_t>(b)]->solve(free_rhs(b), dv);
+    check_finite(dv, "free-motion velocity change", b);
+    v_free_[static_cast<std::size_t>(b)] = v_of(b) + dv;
+    x_free_[static_cast<std::size_t>(b)] = x_of(b) + scene_.dt * v_free_[static_cast<std::size_t>(b)];
+    r.ms.free_motion += ms_since(t0);
+  }
+}
+
+void Simulation::collision_phase(StepRecord& r) {
+  const auto t0 = Clock::now();
+  ContactList found;
+  for (const auto& m : scene_.plane_contacts) {
+    auto c = plane_contacts(x_free_[static_cast<std::size_t>(m.body)], m.nodes, m.body, m.plane, scene_.proximity);
+    found.insert(found.end(), c.begin(), c.end());
+  }
+  for (const auto& m : scene_.sphere_contacts) {
+    const CollisionSurface surface(m.surface_body, scene_.deformables[static_cast<std::size_t>(m.surface_body)]->mesh().surface,
+                                   x_free_[static_cast<std::size_t>(m.surface_body)]);
+    const Eigen::VectorXd centre = m.sphere.body >= 0 ? x_free_[static_cast<std::size_t>(m.sphere.body)] : Eigen::VectorXd();
+    auto c = m.sphere.body >= 0 ? sphere_contacts(surface, m.sphere, centre, scene_.proximity)
+                                : sphere_contacts(surface, m.sphere, scene_.proximity);
+    found.insert(found.end(), c.begin(), c.end());
+  }
+  for (const auto& m : scene_.mesh_contacts) {
+    const CollisionSurface surface(m.body_b, scene_.deformables[static_cast<std::size_t>(m.body_b)]->mesh().surface,
+                                   x_free_[static_cast<std::size_t>(m.body_b)]);
+    auto c = mesh_contacts(x_free_[static_cast<std::size_t>(m.body_a)], m.nodes_a, m.body_a, surface, scene_.proximity);
+    found.insert(found.end(), c.begin(), c.end());
+  }
+  contacts_ = tracker_.track(std::move(found));
+  r.contacts = static_cast<Index>(contacts_.size());
+  r.ms.collision = ms_since(t0);
+}
+
+void Simulation::rows_phase(StepRecord& r) {
+  const auto t0 = Clock::now();
+  rows_.clear();
+  for (const auto& e : scene_.effectors) e.add_rows(x_free_, rows_);
+  n_effector_rows_ = rows_.num_rows();
+  for (const auto& a : scene_.actuators) std::visit([&](const auto& act) { act.add_rows(x_free_, rows_); }, a);
+  add_contact_rows(contacts_, x_free_, rows_);
+  for (int b = 0; b < scene_.num_bodies(); ++b) rows_.jacobian(b, fixed_dofs(b), H_[static_cast<std::size_t>(b)]);
+  r.constraint_rows = rows_.num_rows();
+  r.ms.rows = ms_since(t0);
+}
+
+void Simulation::compliance_phase(StepRecord& r) {
+  const auto t0 = Clock::now();
+  const Index m = rows_.num_rows();
+  W_.setZero(m, m);
+  const double h2 = scene_.dt * scene_.dt;
+  for (int b = 0; b < scene_.num_bodies(); ++b) {
+    if (H_[static_cast<std::size_t>(b)].nonZeros() == 0) continue;
+    backends_[static_cast<std::size_t>(b)]->compliance(H_[static_cast<std::size_t>(b)], W_body_);
+    W_.noalias() += h2 * W_body_;
+  }
+  r.ms.compliance = ms_since(t0);
+}
+
+void Simulation::fill_problem() {
+  problem_.W = W_;
+  problem_.delta_free = rows_.delta();
+  problem_.n_effector_rows = n_effector_rows_;
+  problem_.n_actuators = static_cast<Index>(scene_.actuators.size());
+  problem_.n_contacts = static_cast<Index>(contacts_.size());
+  problem_.effector_weights.resize(0);  // the effector rows carry their weights already (position_effector)
+  problem_.actuators.clear();
+  for (std::size_t i = 0; i < scene_.actuators.size(); ++i) {
+    const ActuatorLimits L = limits_of(scene_.actuators[i]);
+    const Bounds d = displacement_bounds(L, previous_values_[i]);
+    problem_.actuators.push_back(
+        {finite_or_none(L.force_min), finite_or_none(L.force_max), finite_or_none(d.lower), finite_or_none(d.upper)});
+  }
+  problem_.energy_weight = scene_.control.energy_weight;
+  problem_.scale_energy_weight = scene_.control.scale_energy_weight;
+  problem_.min_total_normal_force = contacts_.empty() ? std::nullopt : scene_.control.min_total_normal_force;
+}
+
+void Simulation::qpcc_phase(StepRecord& r) {
+  const auto t0 = Clock::now();
+  fill_problem();
+  if (step_ == dump_step_) qpcc::write_problem_file(dump_path_, problem_);
+  solver_.solve(problem_, settings_, workspace_, result_);
+  check_finite(result_.lambda, "QPCC solution λ", -1);
+  r.status = result_.status;
+  r.pivots = result_.pivots;
+  r.qp_iterations = result_.qp_iterations;
+  r.releases = result_.releases;
+  r.ms.qpcc = ms_since(t0);
+}
+
+void Simulation::correction_phase(StepRecord& r) {
+  const auto t0 = Clock::now();
+  const Index na = problem_.n_actuators;
+  const Index m = rows_.num_rows();
+  // λ over all rows: effector rows carry no force.
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(m);
+  lambda.segment(n_effector_rows_, result_.lambda.size()) = result_.lambda;
+  const double h2 = scene_.dt * scene_.dt;
+  Eigen::VectorXd dx;
+  for (int b = 0; b < scene_.num_bodies(); ++b) {
+    Eigen::VectorXd& x = x_of(b);
+    Eigen::VectorXd& v = v_of(b);
+    x = x_free_[static_cast<std::size_t>(b)];
+    v = v_free_[static_cast<std::size_t>(b)];
+    if (H_[static_cast<std::size_t>(b)].nonZeros() > 0) {
+      backends_[static_cast<std::size_t>(b)]->correct(H_[static_cast<std::size_t>(b)], lambda, dx);
+      x += h2 * dx;
+      v += scene_.dt * dx;
+    }
+    check_finite(x, "corrected position", b);
+  }
+  for (Index i = 0; i < na; ++i) {
+    if (auto* s = std::get_if<StiffnessActuator>(&scene_.actuators[static_cast<std::size_t>(i)])) {
+      s->apply(result_.lambda[i], scene_.deformables[static_cast<std::size_t>(s->body())]->elastic());
+    }
+  }
+  r.actuation = result_.lambda.head(na);
+  r.ms.correction = ms_since(t0);
+}
+
+void Simulation::record_phase(StepRecord& r) {
+  const auto x = scene_.positions();
+  r.actuator_values.resize(static_cast<Index>(scene_.actuators.size()));
+  for (std::size_t i = 0; i < scene_.actuators.size(); ++i) {
+    r.actuator_values[static_cast<Index>(i)] = std::visit([&](const auto& a) { return a.value(x); }, scene_.actuators[i]);
+  }
+  for (const auto& e : scene_.effectors) {
+    r.effector_positions.push_back(e.position(x));
+    r.effector_targets.push_back(e.target());
+  }
+  for (std::size_t c = 0; c < result_.sticking.size(); ++c) {
+    if (result_.sticking[c]) {
+      ++r.sticking;
+      r.normal_force_sum += result_.lambda[problem_.n_actuators + 3 * static_cast<Index>(c)];
+    }
+  }
+  for (std::size_t i = 0; i < previous_values_.size(); ++i) previous_values_[i] = r.actuator_values[static_cast<Index>(i)];
+}
+
+}  // namespace softinv

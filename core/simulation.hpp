@@ -1,0 +1,110 @@
+#pragma once
+/// @file simulation.hpp
+/// The control loop of the paper, one time step as data flows (see DESIGN.md): assemble; factorise; free
+/// motion; detect contacts at the free positions; build the rows and δ_free; W = h² Σ_b H_b A_b⁻¹ H_bᵀ with
+/// the chosen backend; solve the QPCC (warm-started from the previous step); correct x = x_free +
+/// h² A⁻¹ Hᵀ λ; apply the stiffness changes. Every phase is timed.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/compliance_backend.hpp"
+#include "core/constraint_rows.hpp"
+#include "core/contact_frame.hpp"
+#include "core/scene.hpp"
+#include "solvers/qpcc_problem.hpp"
+#include "solvers/qpcc_result.hpp"
+#include "solvers/qpcc_settings.hpp"
+#include "solvers/qpcc_solver.hpp"
+#include "solvers/qpcc_workspace.hpp"
+
+namespace softinv {
+
+/// Wall time of each phase of one step, ms.
+struct PhaseTimes {
+  double assembly = 0, factorization = 0, free_motion = 0, collision = 0, rows = 0, compliance = 0, qpcc = 0,
+         correction = 0, step = 0;
+};
+
+/// What one step did.
+struct StepRecord {
+  int step = 0;
+  double time = 0.0;  ///< s, at the end of the step
+  PhaseTimes ms;
+  Index contacts = 0;         ///< detected contacts
+  Index sticking = 0;         ///< sticking contacts in the solution
+  Index constraint_rows = 0;  ///< m
+  qpcc::Status status = qpcc::Status::solved;
+  int pivots = 0;
+  int qp_iterations = 0;
+  Eigen::VectorXd actuation;       ///< (na) λa: cable tension mN, pressure kPa, ΔE kPa, fingertip force mN
+  Eigen::VectorXd actuator_values; ///< (na) δa after the step (cable shortening mm, volume growth mm³, E, position)
+  std::vector<Vec3> effector_positions;  ///< after the step, mm
+  std::vector<Vec3> effector_targets;    ///< the targets of the step, mm
+  double normal_force_sum = 0.0;         ///< Σ λn, mN
+  std::vector<qpcc::ReleaseEvent> releases;
+};
+
+/// Creates the compliance backend of a body of `num_dofs` DoFs.
+using BackendFactory = std::function<std::unique_ptr<ComplianceBackend>(Index num_dofs)>;
+
+class Simulation {
+ public:
+  /// @param[in] scene    stepped in place; must outlive the simulation
+  /// @param[in] backend  backend factory, called once per body
+  /// @param[in] solver   the QPCC variant (pivoting, enumerate); must outlive the simulation
+  Simulation(Scene& scene, const BackendFactory& backend, const qpcc::Solver& solver,
+             qpcc::Settings settings = {});
+
+  /// One time step. Throws NumericalError naming the step and the quantity on a NaN.
+  StepRecord step();
+
+  /// Writes the QPCC of step `step` (1-based) to `path` in the softinv-qpcc-1 format.
+  void dump_qpcc_at(int step, std::string path);
+
+  [[nodiscard]] int steps_done() const { return step_; }
+  [[nodiscard]] const std::string& backend_name() const { return backend_name_; }
+  [[nodiscard]] const ContactList& contacts() const { return tracker_.previous(); }
+  [[nodiscard]] const qpcc::Problem& last_problem() const { return problem_; }
+
+ private:
+  void assemble_phase(StepRecord& r);
+  void free_motion_phase(StepRecord& r);
+  void collision_phase(StepRecord& r);
+  void rows_phase(StepRecord& r);
+  void compliance_phase(StepRecord& r);
+  void qpcc_phase(StepRecord& r);
+  void correction_phase(StepRecord& r);
+  void record_phase(StepRecord& r);
+  void fill_problem();
+  void check_finite(const Eigen::VectorXd& v, const std::string& what, int body) const;
+  [[nodiscard]] const SparseMatrix& system_matrix(int body) const;
+  [[nodiscard]] const Eigen::VectorXd& free_rhs(int body) const;
+  [[nodiscard]] const std::vector<bool>& fixed_dofs(int body) const;
+  Eigen::VectorXd& x_of(int body);
+  Eigen::VectorXd& v_of(int body);
+
+  Scene& scene_;
+  const qpcc::Solver& solver_;
+  qpcc::Settings settings_;
+  qpcc::Workspace workspace_;
+  qpcc::Problem problem_;
+  qpcc::Result result_;
+  std::vector<std::unique_ptr<ComplianceBackend>> backends_;
+  std::string backend_name_;
+  std::vector<Eigen::VectorXd> x_free_, v_free_;
+  std::vector<SparseRowMatrix> H_;
+  ConstraintRows rows_;
+  ContactList contacts_;
+  ContactTracker tracker_;
+  std::vector<double> previous_values_;  // actuator values at the end of the previous step
+  Eigen::MatrixXd W_, W_body_;
+  Index n_effector_rows_ = 0;
+  int step_ = 0;
+  int dump_step_ = -1;
+  std::string dump_path_;
+};
+
+}  // namespace softinv
