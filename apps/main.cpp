@@ -14,9 +14,8 @@ int main(int argc, char** argv) {
   softinv::app::add_qpcc_command(app);
   softinv::app::add_backends_command(app);
   softinv::app::add_compliance_command(app);
-  softinv::app::add_mesh_command(app);
-  // TODO: once add_mesh_generate_command (cmd_mesh_generate.cpp) exists, replace the line above with
-  //   auto& mesh = softinv::app::add_mesh_command(app); softinv::app::add_mesh_generate_command(mesh);
+  auto& mesh = softinv::app::add_mesh_command(app);
+  softinv::app::add_mesh_generate_command(mesh);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
