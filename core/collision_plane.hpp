@@ -1,0 +1,35 @@
+#pragma once
+/// @file collision_plane.hpp
+/// A rigid plane (the floor, the circular robot's 10° slope) against the nodes of a body.
+
+#include <span>
+
+#include "core/collision_proximity.hpp"
+#include "core/contact_point.hpp"
+
+namespace softinv {
+
+/// The half-space n·(x − point) ≥ 0 is free; its boundary plane is the obstacle.
+struct PlaneObstacle {
+  Vec3 point = Vec3::Zero();      ///< a point of the plane, mm
+  Vec3 normal = Vec3::UnitZ();    ///< normal toward the free side (need not be unit; normalised), nonzero
+};
+
+/// The plane through `point` whose free side is the direction `up` tilted by `angle` radians about `axis`
+/// (e.g. a slope: up = +z, axis = +x, angle = 10° in radians).
+PlaneObstacle tilted_plane(const Vec3& point, const Vec3& up, const Vec3& axis, double angle);
+
+/// One contact per node whose signed distance d = n·(x_i − point) is below the alarm distance.
+///
+/// Contact: a = node i of `body` (weight 1), b = the fixed point x_i − d n (body −1), normal = n (from the
+/// plane toward the node), gap = d − contact_distance, tangents by set_default_tangents. Contacts are in
+/// the order of `nodes`.
+/// @param[in] x      (3n) flattened positions of the body, mm
+/// @param[in] nodes  nodes to test (e.g. surface_nodes(mesh.surface)); each in [0, n)
+/// @param[in] body   the body's index in the scene, ≥ 0
+/// Throws InvalidArgument on a zero or non-finite normal, a non-finite point or bad parameters, and
+/// NumericalError naming the body and node on a non-finite position.
+ContactList plane_contacts(const Eigen::VectorXd& x, std::span<const Index> nodes, int body,
+                           const PlaneObstacle& plane, const ProximityParams& params);
+
+}  // namespace softinv

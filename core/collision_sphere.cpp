@@ -1,0 +1,115 @@
+/// @file collision_sphere.cpp
+#include "core/collision_sphere.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <unordered_map>
+
+#include "core/collision_point_triangle.hpp"
+#include "core/contact_frame.hpp"
+#include "core/errors.hpp"
+
+namespace softinv {
+namespace {
+
+struct Candidate {
+  Index triangle;
+  PointTriangleResult closest;
+  double distance;  ///< |q − c|, mm
+};
+
+Vec3 sphere_centre(const SphereObstacle& sphere, const Eigen::VectorXd& centre_positions) {
+  if (!(std::isfinite(sphere.radius) && sphere.radius > 0.0)) {
+    throw InvalidArgument("sphere_contacts: expected a finite radius > 0, got " + std::to_string(sphere.radius));
+  }
+  if (sphere.body < 0) {
+    if (!sphere.centre.allFinite()) throw InvalidArgument("sphere_contacts: expected a finite fixed centre");
+    return sphere.centre;
+  }
+  const Index node = sphere.node;
+  check_node_positions(centre_positions, std::span<const Index>(&node, 1), sphere.body, "sphere_contacts");
+  return node_position(centre_positions, node);
+}
+
+/// Candidates closer than radius + alarm, keyed by triangle.
+std::unordered_map<Index, Candidate> near_triangles(const CollisionSurface& surface, const Vec3& c, double reach) {
+  std::vector<Index> tris;
+  surface.candidates(c, reach, tris);
+  std::unordered_map<Index, Candidate> near;
+  for (const Index f : tris) {
+    const PointTriangleResult r =
+        closest_point_on_triangle(c, surface.corner(f, 0), surface.corner(f, 1), surface.corner(f, 2));
+    const double d = std::sqrt(r.distance_squared);
+    if (d < reach) near.emplace(f, Candidate{f, r, d});
+  }
+  return near;
+}
+
+/// True when no candidate sharing a node with `c` is closer (ties: lower triangle index wins).
+bool is_local_minimum(const Candidate& c, const CollisionSurface& surface,
+                      const std::unordered_map<Index, Candidate>& near) {
+  for (const Index g : surface.neighbours(c.triangle)) {
+    if (g == c.triangle) continue;
+    const auto it = near.find(g);
+    if (it == near.end()) continue;
+    const double dg = it->second.distance;
+    if (dg < c.distance || (dg == c.distance && g < c.triangle)) return false;
+  }
+  return true;
+}
+
+ContactPoint make_contact(const Candidate& cand, const CollisionSurface& surface, const SphereObstacle& sphere,
+                          const Vec3& centre, const ProximityParams& params) {
+  ContactPoint c;
+  const Index f = cand.triangle;
+  c.a.body = surface.body();
+  for (int j = 0; j < 3; ++j) {
+    c.a.nodes[static_cast<std::size_t>(j)] = surface.triangles()(f, j);
+    c.a.weights[static_cast<std::size_t>(j)] = cand.closest.weights[static_cast<std::size_t>(j)];
+  }
+  c.a.fixed_position = cand.closest.closest;
+  // Normal from the sphere toward the surface point; at the centre itself, against the triangle's normal.
+  const Vec3 towards = cand.closest.closest - centre;
+  c.normal = cand.distance > 0.0 ? Vec3(towards / cand.distance) : Vec3(-surface.triangle_normal(f));
+  if (c.normal.squaredNorm() == 0.0) c.normal = Vec3::UnitZ();  // degenerate triangle through the centre
+  c.b.body = sphere.body;
+  if (sphere.body >= 0) {
+    c.b.nodes = {sphere.node, -1, -1, -1};
+    c.b.weights = {1, 0, 0, 0};
+  }
+  c.b.fixed_position = centre + sphere.radius * c.normal;
+  c.gap = cand.distance - sphere.radius - params.contact_distance;
+  set_default_tangents(c);
+  return c;
+}
+
+}  // namespace
+
+std::vector<ContactPoint> sphere_contacts(const CollisionSurface& surface, const SphereObstacle& sphere,
+                                          const Eigen::VectorXd& centre_positions, const ProximityParams& params) {
+  validate_proximity(params);
+  const Vec3 centre = sphere_centre(sphere, centre_positions);
+  const auto near = near_triangles(surface, centre, sphere.radius + params.alarm_distance);
+  std::vector<Index> kept;
+  for (const auto& [f, cand] : near) {
+    if (is_local_minimum(cand, surface, near)) kept.push_back(f);
+  }
+  std::sort(kept.begin(), kept.end());
+  ContactList contacts;
+  contacts.reserve(kept.size());
+  for (const Index f : kept) contacts.push_back(make_contact(near.at(f), surface, sphere, centre, params));
+  return contacts;
+}
+
+std::vector<ContactPoint> sphere_contacts(const CollisionSurface& surface, const SphereObstacle& sphere,
+                                          const ProximityParams& params) {
+  if (sphere.body >= 0) {
+    throw InvalidArgument("sphere_contacts: expected a fixed sphere (body < 0) without positions, got body " +
+                          std::to_string(sphere.body));
+  }
+  return sphere_contacts(surface, sphere, Eigen::VectorXd(), params);
+}
+
+}  // namespace softinv

@@ -1,0 +1,45 @@
+#pragma once
+/// @file collision_sphere.hpp
+/// Rigid spheres (fingertips) against the surface of a deformable body.
+
+#include <vector>
+
+#include "core/collision_proximity.hpp"
+#include "core/collision_surface.hpp"
+#include "core/contact_point.hpp"
+
+namespace softinv {
+
+/// A rigid sphere whose centre is either a fixed point (body < 0) or node `node` of body `body` (its three
+/// DoFs; the sphere translates with them and does not rotate).
+struct SphereObstacle {
+  Vec3 centre = Vec3::Zero();  ///< centre when fixed (body < 0), mm; ignored otherwise
+  double radius = 1.0;         ///< > 0, mm
+  int body = -1;               ///< body carrying the centre, −1 for a fixed sphere
+  Index node = -1;             ///< node of that body holding the centre
+};
+
+/// Contacts of a sphere with a surface: one per nearby surface region.
+///
+/// Every triangle whose closest point q to the centre c has distance |q − c| − radius below the alarm
+/// distance is a candidate; a candidate is kept only when it is the closest among the candidates that
+/// share a node with it (ties go to the lower triangle index). So a sphere resting on a flat or convex
+/// patch gives one contact, not one per triangle, and each separate local minimum of the distance (a
+/// sphere in a groove) gives its own.
+///
+/// Contact: a = q on the surface's body (barycentric on the triangle's nodes), b = the sphere's point
+/// c + radius·n (body −1, or the centre node with weight 1), normal n from the sphere toward the surface
+/// ((q − c)/|q − c|, or the triangle's outward normal flipped when q = c), gap = |q − c| − radius −
+/// contact_distance. The centre inside the body is not detected as such (the proximity method sees only
+/// distances to the surface): use an alarm distance that the sphere cannot cross in one step.
+/// Contacts are ordered by triangle index; a.fixed_position and b.fixed_position hold the points.
+/// @param[in] surface         the body's surface at its current positions (CollisionSurface::update)
+/// @param[in] centre_positions (3m) positions of the sphere's body when sphere.body ≥ 0, else unused
+std::vector<ContactPoint> sphere_contacts(const CollisionSurface& surface, const SphereObstacle& sphere,
+                                          const Eigen::VectorXd& centre_positions, const ProximityParams& params);
+
+/// Overload for a fixed sphere (sphere.body < 0).
+std::vector<ContactPoint> sphere_contacts(const CollisionSurface& surface, const SphereObstacle& sphere,
+                                          const ProximityParams& params);
+
+}  // namespace softinv
