@@ -2,8 +2,9 @@
 /// Factorisation, compliance W = H A⁻¹ Hᵀ and correction A⁻¹ Hᵀ λ for every backend (make_backend; those not
 /// available here are skipped with the reason), on the reference meshes and on boxes of 1, 2, 4, 8 and 16
 /// times the trunk's 2127 DoFs, with m = 20, 100 and 300 random rows of mixed types; plus the trunk-and-cup
-/// case (two bodies, about 5,900 DoFs, 100 rows: factor + W of both). The first iteration's W is checked
-/// against cpu-ref (relative error below 1e-9), else the case is reported as an error.
+/// case (two bodies, about 5,900 DoFs, 100 rows: factor + W of both). An untimed first step (allocations)
+/// precedes the timed ones; its W is checked against cpu-ref (relative error below 1e-9), else the case is
+/// reported as an error.
 ///
 /// Time per iteration (manual time) = factorisation + W; counters factor_ms, W_ms, correct_ms per phase.
 /// Run: bench_compliance --benchmark_format=json [--benchmark_filter=...]
@@ -165,16 +166,15 @@ void bm_body(benchmark::State& state, BackendKind kind, const std::string& name,
   const Eigen::MatrixXd* W_ref = kind == BackendKind::CpuRef ? nullptr : &reference_W(name, m);
   Eigen::MatrixXd W;
   Eigen::VectorXd dx;
-  PhaseTotals totals;
-  bool first = true;
+  PhaseTotals totals, warm_up;
   try {
     backend->analyze(b.A);
+    step(*backend, b, H, W, dx, warm_up);  // first-call allocations (factor storage, BLAS buffers) untimed
+    if (W_ref != nullptr && !check_against_reference(state, W, *W_ref)) return;
     for (auto _ : state) {
       const double before = totals.factor + totals.compliance;
       step(*backend, b, H, W, dx, totals);
       state.SetIterationTime(1e-3 * (totals.factor + totals.compliance - before));
-      if (first && W_ref != nullptr && !check_against_reference(state, W, *W_ref)) break;
-      first = false;
     }
   } catch (const Error& e) {
     state.SkipWithError(e.what());
@@ -200,15 +200,18 @@ void bm_trunk_and_cup(benchmark::State& state, BackendKind kind, bool parallel_b
   for (int i = 0; i < 2; ++i) rows(names[i], m);  // build outside the parallel region
   Eigen::MatrixXd W, W_body[2];
   Eigen::VectorXd dx[2];
-  PhaseTotals totals[2];
+  PhaseTotals totals[2], warm_up;
   std::string errors[2];
-  bool first = true;
   try {
-    for (int i = 0; i < 2; ++i) backends[i]->analyze(body(names[i]).A);
+    for (int i = 0; i < 2; ++i) {
+      backends[i]->analyze(body(names[i]).A);
+      step(*backends[i], body(names[i]), rows(names[i], m), W_body[i], dx[i], warm_up);  // untimed first call
+    }
   } catch (const Error& e) {
     state.SkipWithError(e.what());
     return;
   }
+  if (kind != BackendKind::CpuRef && !check_against_reference(state, W_body[0] + W_body[1], W_ref)) return;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
 #pragma omp parallel for num_threads(2) if (parallel_bodies)
@@ -225,8 +228,6 @@ void bm_trunk_and_cup(benchmark::State& state, BackendKind kind, bool parallel_b
       state.SkipWithError((errors[0] + " " + errors[1]).c_str());
       break;
     }
-    if (first && kind != BackendKind::CpuRef && !check_against_reference(state, W, W_ref)) break;
-    first = false;
   }
   PhaseTotals sum;
   for (const PhaseTotals& t : totals) {
