@@ -17,6 +17,25 @@
 namespace softinv::qpcc {
 namespace {
 
+/// A contact mode vector packed 64 contacts to a word: the key of the visited set.
+using ModeKey = std::vector<std::uint64_t>;
+using Visited = std::set<ModeKey>;
+
+ModeKey key_of(const std::vector<std::uint8_t>& sticking) {
+  ModeKey key((sticking.size() + 63) / 64, 0);
+  for (std::size_t i = 0; i < sticking.size(); ++i) {
+    if (sticking[i]) key[i / 64] |= std::uint64_t{1} << (i % 64);
+  }
+  return key;
+}
+
+/// The modes with contact i flipped.
+std::vector<std::uint8_t> flipped(const std::vector<std::uint8_t>& sticking, Index i) {
+  std::vector<std::uint8_t> out = sticking;
+  out[static_cast<std::size_t>(i)] ^= 1;
+  return out;
+}
+
 /// The fixed actuation of the initialisation (Settings::initial_actuation).
 void initial_actuation(const Problem& p, const Settings& s, Workspace& ws, bool warm) {
   const Index na = p.n_actuators;
@@ -82,16 +101,14 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
 }
 
 /// When the total normal force row is violated: the unvisited inactive contact of smallest gap δn.
-Index closest_inactive_contact(const Problem& p, const Workspace& ws, const std::set<std::vector<std::uint8_t>>& visited) {
+Index closest_inactive_contact(const Problem& p, const Workspace& ws, const Visited& visited) {
   const Index na = p.n_actuators;
   const Eigen::VectorXd& x = ws.qp_result.x;
   if (!(ws.qp.C.row(na).dot(x) < ws.qp.c_lower[na])) return -1;
   Index best = -1;
   double gap = std::numeric_limits<double>::infinity();
   for (Index i = 0; i < p.n_contacts; ++i) {
-    std::vector<std::uint8_t> flipped = ws.sticking;
-    flipped[static_cast<std::size_t>(i)] ^= 1;
-    if (ws.sticking[static_cast<std::size_t>(i)] || visited.count(flipped)) continue;
+    if (ws.sticking[static_cast<std::size_t>(i)] || visited.count(key_of(flipped(ws.sticking, i)))) continue;
     const Index row = na + 1 + 3 * i;
     const double g = ws.qp.C.row(row).dot(x) - ws.qp.c_lower[row];
     if (g < gap) gap = g, best = i;
@@ -102,15 +119,13 @@ Index closest_inactive_contact(const Problem& p, const Workspace& ws, const std:
 /// The contact whose mode is most violated at the least infeasible point of a failed piece: an inactive
 /// one with δn < 0 or a sticking one with δ ≠ 0 or λn < 0; else, if Σ λn is short, the closest inactive
 /// contact; -1 if none.
-Index most_violated_contact(const Problem& p, const Workspace& ws, const std::set<std::vector<std::uint8_t>>& visited) {
+Index most_violated_contact(const Problem& p, const Workspace& ws, const Visited& visited) {
   const Index na = p.n_actuators;
   const Eigen::VectorXd& x = ws.qp_result.x;
   Index best = -1;
   double worst = 0.0;
   for (Index i = 0; i < p.n_contacts; ++i) {
-    std::vector<std::uint8_t> flipped = ws.sticking;
-    flipped[static_cast<std::size_t>(i)] ^= 1;
-    if (visited.count(flipped)) continue;
+    if (visited.count(key_of(flipped(ws.sticking, i)))) continue;
     double v = 0.0;
     for (Index k = 0; k < 3; ++k) {
       const Index row = na + 1 + 3 * i + k;
@@ -128,14 +143,13 @@ Index most_violated_contact(const Problem& p, const Workspace& ws, const std::se
 /// flipped (to modes not yet tried, at most max_pivots times), then displacement bounds are released if
 /// that is allowed.
 qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
-  std::set<std::vector<std::uint8_t>> visited{ws.sticking};
+  Visited visited{key_of(ws.sticking)};
   qp::Status st = solve_piece(p, s, ws, result, true, false);
   for (int k = 0; k < s.max_pivots && st == qp::Status::infeasible; ++k) {
     const Index i = most_violated_contact(p, ws, visited);
     if (i < 0) break;
-    std::vector<std::uint8_t> modes = ws.sticking;
-    modes[static_cast<std::size_t>(i)] ^= 1;
-    visited.insert(modes);
+    const std::vector<std::uint8_t> modes = flipped(ws.sticking, i);
+    visited.insert(key_of(modes));
     set_contact_modes(p, modes, ws);
     st = solve_piece(p, s, ws, result, true, false);
   }
@@ -145,7 +159,7 @@ qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Resul
 
 /// Pivots until no candidate improves f or the limit is reached.
 Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
-  std::set<std::vector<std::uint8_t>> visited{ws.sticking};
+  Visited visited{key_of(ws.sticking)};
   std::vector<std::pair<double, Index>> candidates;
   double best = piece_objective(ws);
   const double ftol = s.improvement_tolerance * std::max({ws.objective_constant, std::abs(best),
@@ -154,9 +168,8 @@ Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result)
     collect_candidates(p, s, ws, candidates);
     bool improved = false;
     for (const auto& [dual, i] : candidates) {
-      std::vector<std::uint8_t> modes = ws.sticking;
-      modes[static_cast<std::size_t>(i)] ^= 1;
-      if (!visited.insert(modes).second) continue;
+      const std::vector<std::uint8_t> modes = flipped(ws.sticking, i);
+      if (!visited.insert(key_of(modes)).second) continue;
       if (result.pivots >= s.max_pivots) return Status::local_optimum_at_pivot_limit;
       ws.qp_saved = ws.qp_result;
       const std::vector<std::uint8_t> kept = ws.sticking;

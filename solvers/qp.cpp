@@ -180,14 +180,16 @@ bool ActiveSet::factorise() {
   for (Index a = 0; a < k; ++a) {
     for (Index b = 0; b < nF; ++b) ws_.AF(b, a) = p_.C(R[static_cast<std::size_t>(a)], F[static_cast<std::size_t>(b)]);
   }
-  ws_.Z.setIdentity(nF, nF);
+  // Only the null-space columns of Q are formed: Z = Q [0; I] costs O(nF k nz), not O(nF² k).
+  ws_.Z.setZero(nF, nF - k);
+  ws_.Z.bottomRows(nF - k).setIdentity();
   if (k > 0) {
     qr_.compute(ws_.AF);
     ws_.Z.applyOnTheLeft(qr_.householderQ());
   }
   ws_.xf.resize(nF);
   for (Index b = 0; b < nF; ++b) ws_.xf[b] = ws_.grad[F[static_cast<std::size_t>(b)]];
-  ws_.gz.noalias() = ws_.Z.rightCols(nF - k).transpose() * ws_.xf;
+  ws_.gz.noalias() = ws_.Z.transpose() * ws_.xf;
   return true;
 }
 
@@ -196,7 +198,7 @@ bool ActiveSet::curvature_is_nonnegative() {
   const auto& F = ws_.free_vars;
   const auto nF = static_cast<Index>(F.size()), nz = nF - static_cast<Index>(ws_.active_rows.size());
   if (nz == 0 || zero_hessian_) return true;
-  const auto Z = ws_.Z.rightCols(nz);
+  const auto& Z = ws_.Z;
   ws_.HF.resize(nF, nF);
   for (Index b = 0; b < nF; ++b) {
     for (Index a = 0; a < nF; ++a) ws_.HF(a, b) = p_.H(F[static_cast<std::size_t>(a)], F[static_cast<std::size_t>(b)]);
@@ -213,7 +215,7 @@ bool ActiveSet::curvature_is_nonnegative() {
 bool ActiveSet::compute_step() {
   const auto& F = ws_.free_vars;
   const auto nF = static_cast<Index>(F.size()), nz = nF - static_cast<Index>(ws_.active_rows.size());
-  const auto Z = ws_.Z.rightCols(nz);
+  const auto& Z = ws_.Z;
   ray_ = false;
   if (zero_hessian_) {
     ray_ = true;

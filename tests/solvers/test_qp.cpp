@@ -135,12 +135,20 @@ void expect_kkt(const softinv::qp::Problem& p, const softinv::qp::Result& r, dou
   for (Index i = 0; i < cx.size(); ++i) {
     if (p.c_lower[i] == p.c_upper[i]) continue;
     // y > 0 only on the lower side, y < 0 only on the upper side (sign and complementarity in one)
-    if (r.y[i] > tol) EXPECT_NEAR(cx[i], p.c_lower[i], tol);
-    if (r.y[i] < -tol) EXPECT_NEAR(cx[i], p.c_upper[i], tol);
+    if (r.y[i] > tol) {
+      EXPECT_NEAR(cx[i], p.c_lower[i], tol);
+    }
+    if (r.y[i] < -tol) {
+      EXPECT_NEAR(cx[i], p.c_upper[i], tol);
+    }
   }
   for (Index j = 0; j < r.x.size(); ++j) {
-    if (r.z[j] > tol) EXPECT_NEAR(r.x[j], p.x_lower[j], tol);
-    if (r.z[j] < -tol) EXPECT_NEAR(r.x[j], p.x_upper[j], tol);
+    if (r.z[j] > tol) {
+      EXPECT_NEAR(r.x[j], p.x_lower[j], tol);
+    }
+    if (r.z[j] < -tol) {
+      EXPECT_NEAR(r.x[j], p.x_upper[j], tol);
+    }
   }
 }
 

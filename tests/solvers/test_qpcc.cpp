@@ -45,10 +45,18 @@ void expect_feasible(const Problem& p, const Result& r, const std::string& where
     const auto& l = p.actuators[static_cast<std::size_t>(a)];
     bool released = false;
     for (const auto& e : r.releases) released = released || e.actuator == a;
-    if (l.force_min) EXPECT_GT(r.lambda[a], *l.force_min - kFeasTol * ls) << where;
-    if (l.force_max) EXPECT_LT(r.lambda[a], *l.force_max + kFeasTol * ls) << where;
-    if (l.disp_min && !released) EXPECT_GT(r.delta[ne + a], *l.disp_min - kFeasTol * ds) << where;
-    if (l.disp_max && !released) EXPECT_LT(r.delta[ne + a], *l.disp_max + kFeasTol * ds) << where;
+    if (l.force_min) {
+      EXPECT_GT(r.lambda[a], *l.force_min - kFeasTol * ls) << where;
+    }
+    if (l.force_max) {
+      EXPECT_LT(r.lambda[a], *l.force_max + kFeasTol * ls) << where;
+    }
+    if (l.disp_min && !released) {
+      EXPECT_GT(r.delta[ne + a], *l.disp_min - kFeasTol * ds) << where;
+    }
+    if (l.disp_max && !released) {
+      EXPECT_LT(r.delta[ne + a], *l.disp_max + kFeasTol * ds) << where;
+    }
   }
 }
 

@@ -84,8 +84,11 @@ TEST(QpccDegenerate, RankDeficientWHasNoNaN) {
     if (r.status != Status::solved) continue;
     for (Index i = 0; i < p.n_contacts; ++i) {
       const double dn = r.delta[7 + 3 * i];
-      if (!r.sticking[static_cast<std::size_t>(i)]) EXPECT_GT(dn, -kTol) << seed;
-      else EXPECT_LT(r.delta.segment<3>(7 + 3 * i).lpNorm<Eigen::Infinity>(), kTol) << seed;
+      if (!r.sticking[static_cast<std::size_t>(i)]) {
+        EXPECT_GT(dn, -kTol) << seed;
+      } else {
+        EXPECT_LT(r.delta.segment<3>(7 + 3 * i).lpNorm<Eigen::Infinity>(), kTol) << seed;
+      }
     }
   }
 }

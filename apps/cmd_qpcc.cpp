@@ -1,0 +1,57 @@
+/// @file cmd_qpcc.cpp
+/// `softinv qpcc PROBLEM.json [--solver pivoting|enumerate] [--out RESULT.json]`: solves one
+/// softinv-qpcc-1 problem dump and prints (or writes) the result.
+
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.hpp"
+#include "solvers/enumerate.hpp"
+#include "solvers/pivoting.hpp"
+#include "solvers/qpcc_json.hpp"
+
+namespace softinv::app {
+namespace {
+
+struct QpccOptions {
+  std::string problem;
+  std::string solver = "pivoting";
+  std::string out;
+  int max_pivots = qpcc::Settings{}.max_pivots;
+};
+
+void run_qpcc(const QpccOptions& o) {
+  const qpcc::ProblemFile file = qpcc::read_problem_file(o.problem);
+  qpcc::Settings settings;
+  settings.max_pivots = o.max_pivots;
+  qpcc::Workspace workspace;
+  if (file.warm_start) qpcc::apply_warm_start(file.problem, *file.warm_start, workspace);
+  std::unique_ptr<qpcc::Solver> solver;
+  if (o.solver == "enumerate") solver = std::make_unique<qpcc::EnumerateSolver>();
+  else solver = std::make_unique<qpcc::PivotingSolver>();
+  qpcc::Result result;
+  solver->solve(file.problem, settings, workspace, result);
+  if (!o.out.empty()) qpcc::write_result_file(o.out, result);
+  else std::cout << qpcc::result_to_json(result).dump(1) << "\n";
+  std::cerr << "qpcc (" << solver->name() << "): " << qpcc::to_string(result.status) << ", f = " << result.objective
+            << ", " << result.pivots << " pivots, " << result.qp_iterations << " QP iterations, " << result.time_ms
+            << " ms\n";
+}
+
+}  // namespace
+
+void add_qpcc_command(CLI::App& app) {
+  auto options = std::make_shared<QpccOptions>();
+  CLI::App* cmd = app.add_subcommand("qpcc", "Solve one softinv-qpcc-1 problem dump (see solvers/README.md)");
+  cmd->add_option("problem", options->problem, "Problem file (softinv-qpcc-1 JSON)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--solver", options->solver, "Solver variant")
+      ->check(CLI::IsMember({"pivoting", "enumerate"}));
+  cmd->add_option("--out", options->out, "Result file (JSON); printed to stdout when absent");
+  cmd->add_option("--max-pivots", options->max_pivots, "Pivot limit of the pivoting solver")->check(CLI::NonNegativeNumber);
+  cmd->callback([options] { run_qpcc(*options); });
+}
+
+}  // namespace softinv::app
