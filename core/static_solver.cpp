@@ -2,6 +2,7 @@
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <cmath>
 
 namespace softinv {
 
@@ -23,24 +24,42 @@ SparseMatrix tangent(DeformableBody& body, const Eigen::VectorXd& x, TangentMode
   return K;
 }
 
-/// Newton on one load level; returns false when the tangent is singular.
-bool newton(DeformableBody& body, double load, double scale, const StaticSettings& s, StaticResult& out) {
+/// Total potential Π(x) = E(x) − load · f_extᵀ x (loads and gravity are constant forces).
+double potential(DeformableBody& body, const Eigen::VectorXd& x, const Eigen::VectorXd& f_load, double load) {
+  return body.elastic().energy(x) - load * f_load.dot(x);
+}
+
+/// A descent direction of Π: Newton's on the exact tangent, or on the SPD co-rotated tangent when the
+/// exact one is indefinite there. Empty when both factorisations fail.
+Eigen::VectorXd descent_direction(DeformableBody& body, const Eigen::VectorXd& r) {
   Eigen::SimplicialLDLT<SparseMatrix> ldlt;
+  const bool linear = body.elastic().model() == ElasticModel::Linear;
+  for (TangentMode mode : {TangentMode::Exact, TangentMode::Corotated}) {
+    if (linear && mode == TangentMode::Exact) continue;
+    ldlt.compute(tangent(body, body.x, mode));
+    if (ldlt.info() != Eigen::Success) continue;
+    Eigen::VectorXd dx = ldlt.solve(r);
+    if (dx.allFinite() && r.dot(dx) > 0.0) return dx;
+  }
+  return {};
+}
+
+/// Newton on one load level with an Armijo line search on Π; false when no descent direction exists.
+bool newton(DeformableBody& body, double load, const Eigen::VectorXd& f_load, double scale, const StaticSettings& s,
+            StaticResult& out) {
   Eigen::VectorXd r = body.total_force(body.x, load);
   for (int it = 0; it < s.max_iterations; ++it) {
     out.residual = r.norm() / scale;
     if (out.residual < s.tolerance) return true;
-    const TangentMode mode = body.elastic().model() == ElasticModel::Linear ? TangentMode::Corotated : TangentMode::Exact;
-    ldlt.compute(tangent(body, body.x, mode));
-    if (ldlt.info() != Eigen::Success) return false;
-    const Eigen::VectorXd dx = ldlt.solve(r);
-    if (!dx.allFinite()) return false;
+    const Eigen::VectorXd dx = descent_direction(body, r);
+    if (dx.size() == 0) return false;
     if (dx.norm() <= s.step_tolerance * (body.x.norm() + 1.0)) return true;
+    const double pi0 = potential(body, body.x, f_load, load);
+    const double slope = r.dot(dx);  // −dΠ/dα at α = 0
     double alpha = 1.0;
-    Eigen::VectorXd trial_r;
     for (int ls = 0; ls < s.max_line_search; ++ls, alpha *= 0.5) {
-      trial_r = body.total_force(body.x + alpha * dx, load);
-      if (trial_r.allFinite() && trial_r.norm() < (1.0 - 1e-4 * alpha) * r.norm()) break;
+      const double pi = potential(body, body.x + alpha * dx, f_load, load);
+      if (std::isfinite(pi) && pi <= pi0 - 1e-4 * alpha * slope) break;
     }
     body.x += alpha * dx;
     r = body.total_force(body.x, load);
@@ -63,7 +82,7 @@ StaticResult solve_static(DeformableBody& body, const StaticSettings& settings) 
     result = StaticResult{};
     result.load_steps = steps;
     bool ok = true;
-    for (int k = 1; k <= steps && ok; ++k) ok = newton(body, static_cast<double>(k) / steps, scale, settings, result);
+    for (int k = 1; k <= steps && ok; ++k) ok = newton(body, static_cast<double>(k) / steps, f_load, scale, settings, result);
     if (ok) {
       result.status = StaticStatus::Converged;
       return result;
