@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 ./scripts/build.sh
 (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 600)
+./scripts/fuzz.sh "${SOFTINV_FUZZ_SECONDS:-15}"
 if [ "${SOFTINV_SKIP_SANITIZE:-0}" != "1" ]; then
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Sanitize -DSOFTINV_CUDA=OFF >/dev/null
   cmake --build build-sanitize -j"$(nproc)"
