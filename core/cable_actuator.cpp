@@ -76,11 +76,12 @@ void CableActuator::add_rows(const std::vector<Eigen::VectorXd>& x, ConstraintRo
 }
 
 CableActuator make_cable(const TetMesh& mesh, int body, const std::vector<Vec3>& points,
-                         const std::optional<Vec3>& pull_point, const ActuatorLimits& limits) {
+                         const std::optional<Vec3>& pull_point, const ActuatorLimits& limits,
+                         double max_outside) {
   std::vector<BodyPoint> embedded;
   embedded.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
-    embedded.push_back(embed_point(mesh, points[i], body, "make_cable: cable point " + std::to_string(i)));
+    embedded.push_back(embed_point(mesh, points[i], body, "make_cable: cable point " + std::to_string(i), max_outside));
   double L = 0.0;
   std::optional<Vec3> previous = pull_point;
   for (const Vec3& p : points) {
@@ -100,7 +101,7 @@ Vec3 turned_about_z(const Vec3& p, int quarter_turns) {
 
 }  // namespace
 
-std::vector<CableActuator> trunk_cables(const TetMesh& mesh, int body) {
+std::vector<CableActuator> trunk_cables(const TetMesh& mesh, int body, double max_outside) {
   const Vec3 d = Vec3(0.0, 2.0 - 10.0, 195.0).normalized();
   std::vector<CableActuator> cables;
   for (const bool is_long : {true, false}) {
@@ -117,7 +118,7 @@ std::vector<CableActuator> trunk_cables(const TetMesh& mesh, int body) {
         points.push_back(turned_about_z(Vec3(0.0, 10.0, 27.0) + 17.5 * j * d, k));
       }
       points.resize(count);
-      cables.push_back(make_cable(mesh, body, points, turned_about_z(Vec3(0.0, 10.0, 0.0), k), limits));
+      cables.push_back(make_cable(mesh, body, points, turned_about_z(Vec3(0.0, 10.0, 0.0), k), limits, max_outside));
     }
   }
   return cables;

@@ -61,15 +61,21 @@ class CableActuator {
 /// @param[in] mesh        rest mesh of `body`
 /// @param[in] points      (P) points in order from the pulled end
 /// @param[in] pull_point  optional fixed point before points[0], mm
+/// @param[in] max_outside  points up to this far outside the mesh are embedded in their nearest tet
+///                         (embed_point), mm; 0: every point must lie inside
 CableActuator make_cable(const TetMesh& mesh, int body, const std::vector<Vec3>& points,
-                         const std::optional<Vec3>& pull_point, const ActuatorLimits& limits);
+                         const std::optional<Vec3>& pull_point, const ActuatorLimits& limits,
+                         double max_outside = 0.0);
 
 /// The trunk's 8 published cables (shared/meshes/README.md), long ones first: cable k ∈ 0..3 is the route of
 /// k = 0 turned by k·90° about +z. Route 0: fixed pull point (0, 10, 0) on the (fixed) base, then pairs
 /// (0, 10, 21) + 17.5 j d and (0, 10, 27) + 17.5 j d, d = (0, 2 − 10, 195)/‖·‖: j = 0..9 for a long cable
 /// (20 points, displacement_max 70), j = 0..4 for a short one, of which the first 9 points (displacement_max
 /// 40). All: pull only (force_min 0), max displacement change 1 mm per step.
-std::vector<CableActuator> trunk_cables(const TetMesh& mesh, int body = 0);
+/// The route runs along the wall of the trunk's hollow centre: on the coarse reference trunk.vtk several
+/// points lie up to ~0.6 mm outside the polygonal surface, so points within max_outside are embedded in
+/// their nearest tet (as SOFA's BarycentricMapping maps them).
+std::vector<CableActuator> trunk_cables(const TetMesh& mesh, int body = 0, double max_outside = 1.0);
 
 /// The wheel's 4 published cables: straight segments at z = 5 between (16, 0)–(−16, 0), (0, 16)–(0, −16),
 /// (11, 11)–(−11, −11), (11, −11)–(−11, 11), both ends embedded (no pull point); pull only, displacement_max

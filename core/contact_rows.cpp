@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "core/errors.hpp"
 #include "core/point_embedding.hpp"
 

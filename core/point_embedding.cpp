@@ -1,9 +1,13 @@
 /// @file point_embedding.cpp
 #include "core/point_embedding.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include "core/errors.hpp"
@@ -25,24 +29,46 @@ Eigen::Vector4d barycentric_weights(const Vec3& a, const Vec3& b, const Vec3& c,
   return {1.0 - w.sum(), w[0], w[1], w[2]};
 }
 
-std::optional<BodyPoint> try_embed_point(const TetMesh& mesh, const Vec3& p, int body, double tolerance) {
-  if (!(tolerance >= 0.0)) {
-    throw InvalidArgument("try_embed_point: expected a tolerance ≥ 0, got " + std::to_string(tolerance));
+namespace {
+
+constexpr double kBarycentricTolerance = 1e-9;  // a weight ≥ −this counts as inside (round-off)
+
+/// How far p lies outside tet e: max over faces of (−w_i)⁺ · h_i, h_i the height over face i (0 inside).
+double outside_distance(const std::array<Vec3, 4>& q, const Eigen::Vector4d& w) {
+  double out = 0.0;
+  const double six_volume = std::abs((q[1] - q[0]).dot((q[2] - q[0]).cross(q[3] - q[0])));
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (w[static_cast<Index>(i)] >= -kBarycentricTolerance) continue;
+    const Vec3& a = q[(i + 1) % 4];
+    const double twice_area = (q[(i + 2) % 4] - a).cross(q[(i + 3) % 4] - a).norm();
+    out = std::max(out, -w[static_cast<Index>(i)] * six_volume / twice_area);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<BodyPoint> try_embed_point(const TetMesh& mesh, const Vec3& p, int body, double max_outside) {
+  if (!(max_outside >= 0.0)) {
+    throw InvalidArgument("try_embed_point: expected max_outside ≥ 0, got " + std::to_string(max_outside));
   }
   if (!p.allFinite()) throw InvalidArgument("try_embed_point: expected a finite point, got " + to_string(p));
   Index best = -1;
-  double best_min = -tolerance;
+  double best_outside = max_outside, best_min = -std::numeric_limits<double>::infinity();
   Eigen::Vector4d best_w = Eigen::Vector4d::Zero();
+  std::array<Vec3, 4> q;
   for (Index e = 0; e < mesh.num_tets(); ++e) {
-    std::array<Vec3, 4> q;
     for (int i = 0; i < 4; ++i) q[static_cast<std::size_t>(i)] = mesh.V.row(mesh.T(e, i)).transpose();
     const Vec3 lo = q[0].cwiseMin(q[1]).cwiseMin(q[2]).cwiseMin(q[3]);
     const Vec3 hi = q[0].cwiseMax(q[1]).cwiseMax(q[2]).cwiseMax(q[3]);
-    const Vec3 slack = tolerance * (hi - lo) + Vec3::Constant(1e-12 * (1.0 + p.norm()));
+    const Vec3 slack = Vec3::Constant(max_outside) + kBarycentricTolerance * (hi - lo);
     if (((p - lo).array() < -slack.array()).any() || ((p - hi).array() > slack.array()).any()) continue;
     const Eigen::Vector4d w = barycentric_weights(q[0], q[1], q[2], q[3], p);
-    if (w.allFinite() && w.minCoeff() >= best_min) {
+    if (!w.allFinite()) continue;
+    const double outside = w.minCoeff() >= -kBarycentricTolerance ? 0.0 : outside_distance(q, w);
+    if (outside < best_outside || (outside == best_outside && w.minCoeff() > best_min)) {
       best = e;
+      best_outside = outside;
       best_min = w.minCoeff();
       best_w = w;
     }
@@ -57,8 +83,8 @@ std::optional<BodyPoint> try_embed_point(const TetMesh& mesh, const Vec3& p, int
   return bp;
 }
 
-BodyPoint embed_point(const TetMesh& mesh, const Vec3& p, int body, const std::string& what) {
-  if (auto bp = try_embed_point(mesh, p, body)) return *bp;
+BodyPoint embed_point(const TetMesh& mesh, const Vec3& p, int body, const std::string& what, double max_outside) {
+  if (auto bp = try_embed_point(mesh, p, body, max_outside)) return *bp;
   std::string where = "the mesh has no tetrahedra";
   if (mesh.num_nodes() > 0) {
     const Vec3 lo = mesh.V.colwise().minCoeff().transpose();
@@ -66,8 +92,8 @@ BodyPoint embed_point(const TetMesh& mesh, const Vec3& p, int body, const std::s
     const double outside = (p - p.cwiseMax(lo).cwiseMin(hi)).norm();
     where = "distance to the mesh's bounding box " + std::to_string(outside) + " mm";
   }
-  throw InvalidArgument(what + ": expected a point inside the mesh, got " + to_string(p) + ", which no tetrahedron contains (" +
-                        where + ")");
+  throw InvalidArgument(what + ": expected a point inside the mesh (or within " + std::to_string(max_outside) +
+                        " mm of a tetrahedron), got " + to_string(p) + ", which no tetrahedron contains (" + where + ")");
 }
 
 BodyPoint node_point(int body, Index node) {
