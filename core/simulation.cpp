@@ -159,7 +159,9 @@ void Simulation::rows_phase(StepRecord& r) {
   for (const auto& e : scene_.effectors) e.add_rows(x_free_, rows_);
   n_effector_rows_ = rows_.num_rows();
   for (const auto& a : scene_.actuators) std::visit([&](const auto& act) { act.add_rows(x_free_, rows_); }, a);
-  add_contact_rows(contacts_, x_free_, rows_);
+  // Tangential rows anchored at the start-of-step positions (SOFA's friction constraints): a sticking
+  // contact also undoes the free motion's slip, so it holds against gravity on a slope.
+  add_contact_rows(contacts_, x_free_, scene_.positions(), rows_);
   for (int b = 0; b < scene_.num_bodies(); ++b) rows_.jacobian(b, fixed_dofs(b), H_[static_cast<std::size_t>(b)]);
   r.constraint_rows = rows_.num_rows();
   r.ms.rows = ms_since(t0);
