@@ -89,7 +89,7 @@ TriangleMesh parse_ascii(std::string_view bytes, const std::string& file) {
     }
     if (token != "facet") t.fail("expected 'facet' or 'endsolid', got '" + std::string(token.substr(0, 30)) + "'");
     t.expect("normal");
-    for (int k = 0; k < 3; ++k) t.real("normal component");
+    for (int k = 0; k < 3; ++k) t.require_token("normal component");  // ignored: exporters write "nan" too
     t.expect("outer");
     t.expect("loop");
     std::array<int, 3> face{};

@@ -179,12 +179,43 @@ void read_points(VtkStream& in, VtkContent& c) {
   c.points = std::move(V);
 }
 
+/// Reads `count` cell offsets or node indices of a VTK 5 cell list ("OFFSETS type" / "CONNECTIVITY type").
+std::vector<int> read_index_array(VtkStream& in, std::string_view keyword, std::int64_t count, std::int64_t max) {
+  TextCursor& t = in.text();
+  t.expect(keyword);
+  const VtkType type = in.type(t.require_token("index type"));
+  if (!type.integer) t.fail("expected an integer type for " + std::string(keyword));
+  in.begin(static_cast<std::uint64_t>(count), type, keyword);
+  std::vector<int> values(static_cast<std::size_t>(count));
+  for (int& v : values) v = static_cast<int>(in.integer(type, keyword, 0, max));
+  in.end();
+  return values;
+}
+
+/// VTK 5 layout: "CELLS #offsets #connectivity", then OFFSETS (#cells + 1, non-decreasing from 0 to
+/// #connectivity) and CONNECTIVITY.
+void read_cells_v5(VtkStream& in, VtkContent& c, std::int64_t num_offsets, std::int64_t num_nodes) {
+  TextCursor& t = in.text();
+  if (num_offsets < 1) t.fail("CELLS: expected at least 1 offset, got " + std::to_string(num_offsets));
+  c.cell_offsets = read_index_array(in, "OFFSETS", num_offsets, num_nodes);
+  if (c.cell_offsets.front() != 0 || c.cell_offsets.back() != num_nodes)
+    t.fail("OFFSETS: expected offsets from 0 to " + std::to_string(num_nodes));
+  for (std::size_t i = 1; i < c.cell_offsets.size(); ++i) {
+    if (c.cell_offsets[i] < c.cell_offsets[i - 1]) t.fail("OFFSETS: expected non-decreasing offsets at " + std::to_string(i));
+  }
+  c.cell_nodes = read_index_array(in, "CONNECTIVITY", num_nodes, c.points ? c.points->rows() - 1 : kMaxIndex);
+  c.cells_seen = true;
+}
+
 void read_cells(VtkStream& in, VtkContent& c) {
   TextCursor& t = in.text();
   if (c.cells_seen) t.fail("second CELLS section");
   const std::int64_t n = t.integer("number of cells", 0, kMaxIndex);
   const std::int64_t size = t.integer("cell list size", 0, kMaxIndex);
-  if (t.peek() == "OFFSETS") t.fail("VTK 5 cell layout (OFFSETS/CONNECTIVITY) is not supported, expected version 2.0 to 4.2");
+  if (t.peek() == "OFFSETS") {
+    read_cells_v5(in, c, n, size);
+    return;
+  }
   const VtkType int32{4, true, true};
   in.begin(static_cast<std::uint64_t>(size), int32, "CELLS");
   if (n > size) t.fail("CELLS: " + std::to_string(n) + " cells cannot fit in a list of " + std::to_string(size));

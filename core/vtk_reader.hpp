@@ -1,6 +1,7 @@
 #pragma once
 /// @file vtk_reader.hpp
-/// Legacy VTK (DataFile Version 2.0 to 4.2) UNSTRUCTURED_GRID reader, ASCII or BINARY (big-endian).
+/// Legacy VTK UNSTRUCTURED_GRID reader (DataFile Version 2.0 to 5.1: "CELLS n size" lists or the
+/// version 5 OFFSETS/CONNECTIVITY arrays), ASCII or BINARY (big-endian).
 
 #include <string>
 #include <string_view>

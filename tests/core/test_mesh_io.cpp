@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 
 #include "core/errors.hpp"
@@ -61,6 +62,26 @@ TEST(MeshIo, VtkAsciiKeepsTetsAndUsesTheIntegerCellScalarAsRegion) {
 
 TEST(MeshIo, VtkBinaryBigEndian) {
   expect_two_tets(parse_vtk(binary_two_tets(), "binary.vtk"), Eigen::Vector2i(7, 9));
+}
+
+constexpr const char* kVtk51 =
+    "# vtk DataFile Version 5.1\nv5\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+    "POINTS 5 float\n0 0 0 1 0 0 0 1 0 0 0 1 1 1 1\n"
+    "CELLS 4 11\nOFFSETS vtktypeint64\n0 4 8 11\nCONNECTIVITY vtktypeint64\n0 1 2 3 1 2 3 4 1 2 3\n"
+    "CELL_TYPES 3\n10 10 5\nCELL_DATA 3\nSCALARS material int 1\nLOOKUP_TABLE default\n7 9 0\n";
+
+TEST(MeshIo, Vtk51OffsetsAndConnectivity) {
+  expect_two_tets(parse_vtk(kVtk51, "v5.vtk"), Eigen::Vector2i(7, 9));
+  const std::string bad_offsets = std::regex_replace(std::string(kVtk51), std::regex("0 4 8 11"), "0 4 8 10");
+  EXPECT_THROW(parse_vtk(bad_offsets, "v5.vtk"), ParseError);
+  const std::string decreasing = std::regex_replace(std::string(kVtk51), std::regex("0 4 8 11"), "0 8 4 11");
+  EXPECT_THROW(parse_vtk(decreasing, "v5.vtk"), ParseError);
+}
+
+TEST(MeshIo, StlNonNumericNormalsAreIgnored) {
+  const std::string stl = "solid s\nfacet normal nan -nan nan\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                          "vertex 0 1 0\nendloop\nendfacet\nendsolid s\n";
+  EXPECT_EQ(parse_stl(stl, "s.stl").F.rows(), 1);
 }
 
 TEST(MeshIo, Msh22WithPhysicalGroupsAndSparseNodeTags) {
