@@ -78,16 +78,28 @@ struct CupParams {
 
 using ShapeParams = std::variant<BoxParams, RingParams, TrunkParams, IcosahedralBodyParams, CupParams>;
 
-/// Structured box: n_i = max(1, round(l_i / h)) cells per axis, each hex cut into 6 tets sharing its
-/// main diagonal (conforming between neighbours). @param[in] h  characteristic length, mm
+/// Structured box: n_i = max(1, round(l_i / h)) cells per axis, each hex cut into the 6 tets of its Kuhn
+/// subdivision (all sharing the cell's main diagonal, so neighbouring cells conform); region 0.
+/// @param[in] params  box sides, mm (each > 0)
+/// @param[in] h       characteristic length, mm (> 0; at most 1e4 cells per axis)
+/// @throws InvalidArgument on a non-positive or non-finite side or h
 TetMesh generate_box(const BoxParams& params, double h);
-/// @param[in] h  characteristic length (gmsh Mesh.MeshSizeMax), mm
+
+/// The gmsh generators below share this contract.
+/// @param[in] params  shape dimensions, mm (checked: "expected X, got Y" InvalidArgument otherwise)
+/// @param[in] h       characteristic length, mm (> 0): gmsh's Mesh.MeshSizeMax; tets come out ~h wide
+/// @return  V (#V × 3) mm, T (#T × 4) positively oriented, region (#T), surface (#F × 3) outward
+/// @throws MeshError when gmsh fails (the message carries gmsh's)
 TetMesh generate_ring(const RingParams& params, double h);
+/// Notched tapered trunk, region 0; see TrunkParams. Same contract as generate_ring.
 TetMesh generate_trunk(const TrunkParams& params, double h);
+/// Icosahedral body, region = outer face index 0..19 (faces in lexicographic order of their vertex
+/// indices); cavity triangles: cavity_surface(). Same contract as generate_ring.
 TetMesh generate_icosahedral_body(const IcosahedralBodyParams& params, double h);
+/// Open cup, region 0. Same contract as generate_ring.
 TetMesh generate_cup(const CupParams& params, double h);
 
-/// Dispatches to the generator of the shape held by `params`.
+/// Dispatches to the generator of the shape held by `params`. @param[in] h  characteristic length, mm
 TetMesh generate_mesh(const ShapeParams& params, double h);
 /// The shape's default characteristic length, mm.
 double default_size(const ShapeParams& params);
@@ -104,13 +116,18 @@ struct SizedMesh {
 /// Searches h so that the mesh has ~target_nodes nodes: secant steps on log n = log C − 3 log h, starting
 /// at the default size, until |n / target − 1| ≤ rel_tol or max_runs generator runs (the closest is kept).
 /// @param[in] target_nodes  ≥ 8
+/// @param[in] rel_tol       accepted relative node-count error (> 0)
+/// @param[in] max_runs      most generator runs (≥ 1)
 SizedMesh generate_mesh_for_node_count(const ShapeParams& params, Index target_nodes, double rel_tol = 0.05,
                                        int max_runs = 6);
 /// generate_mesh_for_node_count with target = scale · reference_node_count (scale > 0; 1 = the paper's).
 SizedMesh generate_mesh_scaled(const ShapeParams& params, double scale);
 
 /// The boundary triangles of an icosahedral body that bound its cavity (centroid closer to the origin than
-/// halfway between the cavity's circumradius and the outer inradius). @return (#C × 3) rows of mesh.surface
+/// halfway between the cavity's circumradius and the outer inradius).
+/// @param[in] mesh    a mesh from generate_icosahedral_body(params, h)
+/// @param[in] params  its parameters; needs cavity_radius < 0.79 radius (the outer inradius)
+/// @return (#C × 3) rows of mesh.surface, oriented out of the body (into the cavity)
 Eigen::MatrixX3i cavity_surface(const TetMesh& mesh, const IcosahedralBodyParams& params);
 
 /// Writes the mesh as legacy VTK 2.0 ASCII (unstructured grid of tetrahedra, cell type 10) with the region

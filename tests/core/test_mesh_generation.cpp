@@ -18,6 +18,19 @@
 #include "core/mesh_generation.hpp"
 #include "core/mesh_io.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SOFTINV_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SOFTINV_TEST_ASAN 1
+#endif
+#endif
+#ifdef SOFTINV_TEST_ASAN
+/// gmsh 4.8 (Debian) leaks a few hundred bytes per surface mesh inside meshGFace (its own allocations,
+/// seen in LeakSanitizer stacks entirely within libgmsh.so); suppress leaks whose stack is in libgmsh only.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libgmsh.so\n"; }
+#endif
+
 namespace softinv {
 namespace {
 
