@@ -19,7 +19,9 @@ namespace softinv {
 /// nodes). Sign and normal: s = sign(n_f·(p − q)) with n_f the triangle's outward normal (+ when 0); on the
 /// triangle's face n = n_f, on an edge or corner n = s (p − q)/|p − q| (n_f when p = q); in both cases
 /// n points from B toward the free side and gap = s |p − q| − contact_distance (negative: the node is
-/// inside B, closer than the alarm distance to its surface). Contacts are in the order of `nodes_a`.
+/// inside B, closer than the alarm distance to its surface). Both points are on bodies, so n·(p_a − p_b)
+/// = gap + contact_distance: a consumer that evaluates the gap from positions must subtract the contact
+/// distance (0 by default). Contacts are in the order of `nodes_a`.
 /// @param[in] x_a      (3n_a) flattened positions of body A, mm
 /// @param[in] nodes_a  nodes of A to test (e.g. surface_nodes(mesh_a.surface)), each in [0, n_a)
 /// @param[in] body_a   body index of A, ≥ 0

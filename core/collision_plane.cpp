@@ -50,7 +50,7 @@ ContactList plane_contacts(const Eigen::VectorXd& x, std::span<const Index> node
     c.a.weights = {1, 0, 0, 0};
     c.a.fixed_position = p;
     c.b.body = -1;
-    c.b.fixed_position = p - d * n;
+    c.b.fixed_position = p - (d - params.contact_distance) * n;  // n·(p − b) = gap
     c.normal = n;
     c.gap = d - params.contact_distance;
     set_default_tangents(c);

@@ -21,9 +21,10 @@ PlaneObstacle tilted_plane(const Vec3& point, const Vec3& up, const Vec3& axis, 
 
 /// One contact per node whose signed distance d = n·(x_i − point) is below the alarm distance.
 ///
-/// Contact: a = node i of `body` (weight 1), b = the fixed point x_i − d n (body −1), normal = n (from the
-/// plane toward the node), gap = d − contact_distance, tangents by set_default_tangents. Contacts are in
-/// the order of `nodes`.
+/// Contact: a = node i of `body` (weight 1), b = the fixed point x_i − (d − contact_distance) n (body −1:
+/// the node's projection on the plane moved out by the contact distance, so that n·(p_a − p_b), which the
+/// contact rows evaluate, is the gap), normal = n (from the plane toward the node), gap = d −
+/// contact_distance, tangents by set_default_tangents. Contacts are in the order of `nodes`.
 /// @param[in] x      (3n) flattened positions of the body, mm
 /// @param[in] nodes  nodes to test (e.g. surface_nodes(mesh.surface)); each in [0, n)
 /// @param[in] body   the body's index in the scene, ≥ 0

@@ -79,7 +79,9 @@ ContactPoint make_contact(const Candidate& cand, const CollisionSurface& surface
     c.b.nodes = {sphere.node, -1, -1, -1};
     c.b.weights = {1, 0, 0, 0};
   }
-  c.b.fixed_position = centre + sphere.radius * c.normal;
+  // Fixed sphere: b on the sphere grown by the contact distance, so n·(p_a − p_b) = gap. A sphere carried
+  // by a node has b = that node (weight 1), at the centre: see the header on the offset.
+  c.b.fixed_position = centre + (sphere.radius + params.contact_distance) * c.normal;
   c.gap = cand.distance - sphere.radius - params.contact_distance;
   set_default_tangents(c);
   return c;

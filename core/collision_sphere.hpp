@@ -27,10 +27,13 @@ struct SphereObstacle {
 /// patch gives one contact, not one per triangle, and each separate local minimum of the distance (a
 /// sphere in a groove) gives its own.
 ///
-/// Contact: a = q on the surface's body (barycentric on the triangle's nodes), b = the sphere's point
-/// c + radius·n (body −1, or the centre node with weight 1), normal n from the sphere toward the surface
-/// ((q − c)/|q − c|, or the triangle's outward normal flipped when q = c), gap = |q − c| − radius −
-/// contact_distance. The centre inside the body is not detected as such (the proximity method sees only
+/// Contact: a = q on the surface's body (barycentric on the triangle's nodes), normal n from the sphere
+/// toward the surface ((q − c)/|q − c|, or the triangle's outward normal flipped when q = c), gap =
+/// |q − c| − radius − contact_distance. b: for a fixed sphere, the point c + (radius + contact_distance)·n
+/// (body −1), so n·(p_a − p_b) = gap; for a sphere carried by a node, that node with weight 1, whose
+/// position is the centre: then n·(p_a − p_b) = gap + radius + contact_distance, and a consumer that
+/// evaluates the gap from positions must subtract that offset (ContactPoint has no field for it; the
+/// detected gap is in ContactPoint::gap). b.fixed_position holds c + (radius + contact_distance)·n. The centre inside the body is not detected as such (the proximity method sees only
 /// distances to the surface): use an alarm distance that the sphere cannot cross in one step.
 /// Contacts are ordered by triangle index; a.fixed_position and b.fixed_position hold the points.
 /// @param[in] surface         the body's surface at its current positions (CollisionSurface::update)

@@ -42,8 +42,9 @@ TEST(PlaneContacts, BoxOnTheTenDegreeSlope) {
     for (const ContactPoint& k : c) {
       EXPECT_NEAR(k.gap, offset - params.contact_distance, kTol);
       EXPECT_NEAR((k.normal - R.col(2)).norm(), 0.0, kTol);
-      EXPECT_NEAR(k.normal.dot(k.b.fixed_position), 0.0, kTol);  // b lies on the plane
-      EXPECT_NEAR(k.normal.dot(k.a.fixed_position - k.b.fixed_position), k.gap + params.contact_distance, kTol);
+      // b is on the plane moved out by the contact distance: the contact rows' n·(p_a − p_b) is the gap.
+      EXPECT_NEAR(k.normal.dot(k.b.fixed_position), params.contact_distance, kTol);
+      EXPECT_NEAR(k.normal.dot(k.a.fixed_position - k.b.fixed_position), k.gap, kTol);
       EXPECT_EQ(k.a.body, 2);
       EXPECT_EQ(k.b.body, -1);
       EXPECT_NEAR(box.V(k.a.nodes[0], 2), 0.0, kTol);  // only bottom-face nodes

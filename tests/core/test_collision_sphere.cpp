@@ -42,6 +42,7 @@ TEST_F(SphereOnBox, OneContactAboveTheTopFaceWherever) {
     EXPECT_NEAR(c[0].gap, lift - params.contact_distance, kTol);
     EXPECT_NEAR((c[0].normal + Vec3::UnitZ()).norm(), 0.0, kTol);  // from the sphere toward the surface
     EXPECT_NEAR(c[0].a.fixed_position.z(), 10.0, kTol);
+    EXPECT_NEAR(c[0].normal.dot(c[0].a.fixed_position - c[0].b.fixed_position), c[0].gap, kTol);
     EXPECT_NEAR((c[0].a.fixed_position.head<2>() - s.centre.head<2>()).norm(), 0.0, kTol);
     double w = 0;
     for (const double wi : c[0].a.weights) w += wi;
@@ -78,7 +79,8 @@ TEST_F(SphereOnBox, CentreOnABodyNode) {
   EXPECT_EQ(c[0].b.nodes[0], 1);
   EXPECT_EQ(c[0].b.weights[0], 1.0);
   EXPECT_NEAR(c[0].gap, 0.4 - 0.1, kTol);
-  EXPECT_NEAR(c[0].normal.dot(c[0].a.fixed_position - c[0].b.fixed_position), 0.4, kTol);
+  // b is the centre node: n·(p_a − centre) = gap + radius + contact distance (the documented offset).
+  EXPECT_NEAR(c[0].normal.dot(c[0].a.fixed_position - finger.segment<3>(3)), c[0].gap + 3.0 + 0.1, kTol);
 }
 
 TEST_F(SphereOnBox, BadInput) {
