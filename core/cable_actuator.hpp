@@ -72,9 +72,9 @@ CableActuator make_cable(const TetMesh& mesh, int body, const std::vector<Vec3>&
 /// (0, 10, 21) + 17.5 j d and (0, 10, 27) + 17.5 j d, d = (0, 2 − 10, 195)/‖·‖: j = 0..9 for a long cable
 /// (20 points, displacement_max 70), j = 0..4 for a short one, of which the first 9 points (displacement_max
 /// 40). All: pull only (force_min 0), max displacement change 1 mm per step.
-/// The route runs along the wall of the trunk's hollow centre: on the coarse reference trunk.vtk several
-/// points lie up to ~0.6 mm outside the polygonal surface, so points within max_outside are embedded in
-/// their nearest tet (as SOFA's BarycentricMapping maps them).
+/// On the coarse reference trunk.vtk several route points lie outside every tet, by up to 0.8 mm (measured:
+/// 0.75 mm is not enough); points within max_outside are embedded in their nearest tet with extrapolated
+/// weights, as SOFA's BarycentricMapping maps them. On the generated trunk every point lies inside.
 std::vector<CableActuator> trunk_cables(const TetMesh& mesh, int body = 0, double max_outside = 1.0);
 
 /// The wheel's 4 published cables: straight segments at z = 5 between (16, 0)–(−16, 0), (0, 16)–(0, −16),

@@ -141,13 +141,19 @@ void check_trunk_cables(const TetMesh& mesh) {
 }
 
 TEST(CableActuator, TrunkCablesOnTheGeneratedTrunk) {
-  check_trunk_cables(generate_trunk(TrunkParams{}, TrunkParams::default_size));
+  const TetMesh mesh = generate_trunk(TrunkParams{}, TrunkParams::default_size);
+  check_trunk_cables(mesh);
+  EXPECT_NO_THROW(trunk_cables(mesh, 0, 0.0));  // every route point lies inside the generated trunk
 }
 
 TEST(CableActuator, TrunkCablesOnTheReferenceTrunk) {
   const std::filesystem::path file = std::filesystem::path(SOFTINV_SHARED_DIR) / "meshes" / "trunk.vtk";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "reference mesh absent: " << file;
-  check_trunk_cables(read_mesh(file));
+  const TetMesh mesh = read_mesh(file);
+  check_trunk_cables(mesh);
+  // Some route points lie outside the coarse reference mesh (by < 0.8 mm): strict embedding names one.
+  EXPECT_THAT([&] { trunk_cables(mesh, 0, 0.0); },
+              ::testing::ThrowsMessage<InvalidArgument>(HasSubstr("make_cable: cable point")));
 }
 
 void check_wheel_cables(const TetMesh& mesh) {
