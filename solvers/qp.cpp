@@ -418,6 +418,15 @@ Status phase1(const Problem& p, const Settings& s, Workspace& ws, Result& r, int
   r.iterations += q.iterations;
   if (q.status != Status::solved) return q.status == Status::unbounded ? Status::numerical_failure : q.status;
   r.x = q.x.head(n);  // the least infeasible point when the problem is infeasible
+  // Phase 1's working set, mapped back (relaxed row 2i: lower side of row i, 2i + 1: upper side), is
+  // phase 2's preferred one: those constraints are tight at the new point.
+  r.row_state.assign(static_cast<std::size_t>(p.C.rows()), Active::inactive);
+  for (Index i = 0; i < p.C.rows(); ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    if (q.row_state[2 * si] != Active::inactive) r.row_state[si] = Active::lower;
+    if (q.row_state[2 * si + 1] != Active::inactive) r.row_state[si] = Active::upper;
+  }
+  r.bound_state.assign(q.bound_state.begin(), q.bound_state.begin() + n);
   ActiveSet check(p, s, ws, r);
   check.set_tolerances();
   return check.feasible() ? Status::solved : Status::infeasible;
@@ -501,6 +510,7 @@ void solve(const Problem& problem, const Settings& settings, Workspace& workspac
       return;
     }
     solver.set_tolerances();
+    warm_start = true;  // start from phase 1's working set
   }
   solver.init_working_set(warm_start);
   solver.iterate(max_it);
