@@ -17,6 +17,9 @@ namespace softinv::cpu {
 
 namespace {
 
+/// Entries of P Hᵀ (n · m) from which W is computed with all OpenMP threads (about 5 ms of one core's work).
+constexpr Index kParallelWork = 1'000'000;
+
 /// A cholmod_common that is started and finished with its owner.
 class Common {
  public:
@@ -98,7 +101,7 @@ struct SolveWorkspace {
 class CholmodBackend final : public ComplianceBackend {
  public:
   explicit CholmodBackend(const CholmodOptions& options)
-      : threads_(options.num_threads > 0 ? options.num_threads : omp_get_max_threads()),
+      : requested_threads_(options.num_threads),
         common_(options.ordering),
         workspace_(options.ordering) {}
   ~CholmodBackend() override { cholmod_free_factor(&L_, common_.get()); }
@@ -121,7 +124,14 @@ class CholmodBackend final : public ComplianceBackend {
   void check_pattern(const SparseMatrix& A) const;
   void solve_a(const Eigen::VectorXd& b, Eigen::VectorXd& x);
 
-  int threads_;
+  /// Threads for W: the requested count, else all of them when the solve is big enough to pay for the
+  /// fork and join (they cost far more than they gain on small problems when the cores are shared).
+  [[nodiscard]] int compliance_threads(Index m) const {
+    if (requested_threads_ > 0) return requested_threads_;
+    return n_ * m >= kParallelWork ? omp_get_max_threads() : 1;
+  }
+
+  int requested_threads_;
   Common common_;
   SolveWorkspace workspace_;  // of the single-vector solves
   SupernodalCompliance compliance_;
@@ -214,7 +224,7 @@ void CholmodBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
     W.resize(0, 0);
     return;
   }
-  compliance_.compute(*L_, H, W, threads_);
+  compliance_.compute(*L_, H, W, compliance_threads(m));
   timings_.compliance_ms = clock.ms();
 }
 

@@ -20,7 +20,7 @@ enum class CholmodOrdering {
 
 struct CholmodOptions {
   CholmodOrdering ordering = CholmodOrdering::Best;
-  /// Threads for the blocked solve; 0 = omp_get_max_threads().
+  /// Threads for the blocked solve and product; 0 = all (omp_get_max_threads()) when n·m ≥ 10⁶, else one.
   int num_threads = 0;
 };
 
