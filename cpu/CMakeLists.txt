@@ -5,3 +5,6 @@ add_library(softinv::cpu ALIAS softinv_cpu)
 target_link_libraries(softinv_cpu
   PUBLIC softinv::core softinv::gpu
   PRIVATE softinv::suitesparse softinv::warnings)
+# The backends parallelise over blocks of rows themselves; Eigen's own OpenMP GEMM inside those blocks
+# (one-thread teams leave nesting free) would fork a team per small product and stall on shared cores.
+target_compile_definitions(softinv_cpu PRIVATE EIGEN_DONT_PARALLELIZE)
