@@ -270,6 +270,22 @@ TEST(StiffnessActuator, RowIsTheForceChangePerUnitModulus) {
   }
 }
 
+TEST(StiffnessActuator, RowIsARestoringForce) {
+  // Stretch the box by 5 % along x: the region's elastic force opposes the stretch, so g·(x − X) < 0 and a
+  // stiffening λ > 0 moves the body back toward rest through dx = A⁻¹ Hᵀ λ (A SPD).
+  const TetMesh mesh = two_region_box();
+  ElasticForce elastic(mesh, ElasticModel::Corotational, Eigen::VectorXd::Constant(mesh.num_tets(), 500.0),
+                       Eigen::VectorXd::Constant(mesh.num_tets(), 0.3));
+  const Eigen::VectorXd rest = test::flat_positions(mesh);
+  Eigen::VectorXd x = rest;
+  for (Index i = 0; i < mesh.num_nodes(); ++i) x[3 * i] *= 1.05;
+  elastic.update_rotations(x);
+  ConstraintRows rows({mesh.num_dofs()});
+  StiffnessActuator(0, elastic, 1, StiffnessLimits{}).add_rows({x}, rows);
+  const Eigen::VectorXd H = Eigen::MatrixXd(rows.jacobian(0)).row(0).transpose();
+  EXPECT_LT(H.dot(x - rest), 0.0);
+}
+
 TEST(StiffnessActuator, BoundsFollowTheModulusLimitsAndApplyChangesIt) {
   const TetMesh mesh = two_region_box();
   ElasticForce elastic(mesh, ElasticModel::Corotational, Eigen::VectorXd::Constant(mesh.num_tets(), 500.0),
