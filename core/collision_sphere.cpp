@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <unordered_map>
 
@@ -25,7 +26,11 @@ Vec3 sphere_centre(const SphereObstacle& sphere, const Eigen::VectorXd& centre_p
     throw InvalidArgument("sphere_contacts: expected a finite radius > 0, got " + std::to_string(sphere.radius));
   }
   if (sphere.body < 0) {
-    if (!sphere.centre.allFinite()) throw InvalidArgument("sphere_contacts: expected a finite fixed centre");
+    if (!sphere.centre.allFinite()) {
+      std::ostringstream msg;
+      msg << "sphere_contacts: expected a finite fixed centre, got (" << sphere.centre.transpose() << ")";
+      throw InvalidArgument(msg.str());
+    }
     return sphere.centre;
   }
   const Index node = sphere.node;

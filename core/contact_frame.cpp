@@ -2,7 +2,6 @@
 #include "core/contact_frame.hpp"
 
 #include <Eigen/Geometry>
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
