@@ -52,6 +52,15 @@ struct ControlSettings {
   std::optional<double> min_total_normal_force;  ///< Σ λn ≥ this, mN
 };
 
+/// At which positions the collision models look for contacts. The contact rows (gaps, δ_free) are always
+/// evaluated at the free-motion positions.
+enum class ContactDetection {
+  FreePositions,  ///< at the free-motion positions x_free
+  StepStart,      ///< at the positions x(t) of the start of the step, as SOFA's FreeMotionAnimationLoop (whose
+                  ///< detection may run alongside the free motion): a feature becomes a contact when it is
+                  ///< within the alarm distance at x(t), not when the free motion (gravity's h² g) brings it there
+};
+
 struct Scene {
   std::vector<std::unique_ptr<DeformableBody>> deformables;
   std::vector<RigidPointBody> rigid_points;
@@ -63,6 +72,7 @@ struct Scene {
   ProximityParams proximity;
   ControlSettings control;
   double dt = 0.01;  ///< s
+  ContactDetection contact_detection = ContactDetection::FreePositions;
 
   [[nodiscard]] int num_bodies() const { return static_cast<int>(deformables.size() + rigid_points.size()); }
   [[nodiscard]] bool is_rigid(int body) const { return body >= static_cast<int>(deformables.size()); }

@@ -6,6 +6,7 @@
 #include "core/collision_mesh.hpp"
 #include "core/collision_surface.hpp"
 #include "core/contact_rows.hpp"
+#include "core/point_embedding.hpp"
 #include "core/errors.hpp"
 #include "solvers/qpcc_json.hpp"
 
@@ -130,25 +131,31 @@ void Simulation::free_motion_phase(StepRecord& r) {
 void Simulation::collision_phase(StepRecord& r) {
   const auto t0 = Clock::now();
   ContactList found;
+  std::vector<Eigen::VectorXd> x_start;
+  if (scene_.contact_detection == ContactDetection::StepStart) x_start = scene_.positions();
+  const std::vector<Eigen::VectorXd>& xd = x_start.empty() ? x_free_ : x_start;
   for (const auto& m : scene_.plane_contacts) {
-    auto c = plane_contacts(x_free_[static_cast<std::size_t>(m.body)], m.nodes, m.body, m.plane, scene_.proximity);
+    auto c = plane_contacts(xd[static_cast<std::size_t>(m.body)], m.nodes, m.body, m.plane, scene_.proximity);
     found.insert(found.end(), c.begin(), c.end());
   }
   for (const auto& m : scene_.sphere_contacts) {
     const CollisionSurface surface(m.surface_body, scene_.deformables[static_cast<std::size_t>(m.surface_body)]->mesh().surface,
-                                   x_free_[static_cast<std::size_t>(m.surface_body)]);
-    const Eigen::VectorXd centre = m.sphere.body >= 0 ? x_free_[static_cast<std::size_t>(m.sphere.body)] : Eigen::VectorXd();
+                                   xd[static_cast<std::size_t>(m.surface_body)]);
+    const Eigen::VectorXd centre = m.sphere.body >= 0 ? xd[static_cast<std::size_t>(m.sphere.body)] : Eigen::VectorXd();
     auto c = m.sphere.body >= 0 ? sphere_contacts(surface, m.sphere, centre, scene_.proximity)
                                 : sphere_contacts(surface, m.sphere, scene_.proximity);
     found.insert(found.end(), c.begin(), c.end());
   }
   for (const auto& m : scene_.mesh_contacts) {
     const CollisionSurface surface(m.body_b, scene_.deformables[static_cast<std::size_t>(m.body_b)]->mesh().surface,
-                                   x_free_[static_cast<std::size_t>(m.body_b)]);
-    auto c = mesh_contacts(x_free_[static_cast<std::size_t>(m.body_a)], m.nodes_a, m.body_a, surface, scene_.proximity);
+                                   xd[static_cast<std::size_t>(m.body_b)]);
+    auto c = mesh_contacts(xd[static_cast<std::size_t>(m.body_a)], m.nodes_a, m.body_a, surface, scene_.proximity);
     found.insert(found.end(), c.begin(), c.end());
   }
   contacts_ = tracker_.track(std::move(found));
+  for (ContactPoint& c : contacts_) {
+    c.gap_offset = c.gap - c.normal.dot(point_position(c.a, x_free_) - point_position(c.b, x_free_));
+  }
   r.contacts = static_cast<Index>(contacts_.size());
   r.ms.collision = ms_since(t0);
 }

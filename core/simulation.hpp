@@ -1,7 +1,7 @@
 #pragma once
 /// @file simulation.hpp
 /// The control loop of the paper, one time step as data flows (see DESIGN.md): assemble; factorise; free
-/// motion; detect contacts at the free positions; build the rows and δ_free; W = h² Σ_b H_b A_b⁻¹ H_bᵀ with
+/// motion; detect contacts at the free positions (or at the step's start: Scene::contact_detection); build the rows and δ_free; W = h² Σ_b H_b A_b⁻¹ H_bᵀ with
 /// the chosen backend; solve the QPCC (warm-started from the previous step); correct x = x_free +
 /// h² A⁻¹ Hᵀ λ; apply the stiffness changes. Every phase is timed.
 
