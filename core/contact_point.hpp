@@ -26,7 +26,12 @@ struct ContactPoint {
   Vec3 normal = Vec3::UnitZ();    ///< unit normal, pointing from b toward a
   Vec3 tangent1 = Vec3::UnitX();  ///< unit, ⟂ normal
   Vec3 tangent2 = Vec3::UnitY();  ///< normal × tangent1
-  double gap = 0.0;               ///< signed distance normal·(a − b) at detection, mm (negative: interpenetration)
+  /// Gap at detection: distance − contact distance (− the sphere radius for sphere obstacles), mm;
+  /// negative means interpenetration. The constraint δ_n ≥ 0 keeps the points at the contact distance.
+  double gap = 0.0;
+  /// gap − normal·(a − b) at detection, mm (the contact distance and radius the positions do not show);
+  /// contact rows evaluate δ_n(x) = normal·(a(x) − b(x)) + gap_offset. Set by the simulation loop.
+  double gap_offset = 0.0;
 };
 
 using ContactList = std::vector<ContactPoint>;

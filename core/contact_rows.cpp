@@ -48,13 +48,13 @@ Vec3 contact_gaps(const ContactPoint& contact, const std::vector<Eigen::VectorXd
                   const std::vector<Eigen::VectorXd>& x_anchor) {
   const Vec3 r = separation(contact, x);
   const Vec3 slip = r - separation(contact, x_anchor);
-  return {contact.normal.dot(r), contact.tangent1.dot(slip), contact.tangent2.dot(slip)};
+  return {contact.normal.dot(r) + contact.gap_offset, contact.tangent1.dot(slip), contact.tangent2.dot(slip)};
 }
 
 void add_contact_rows(const ContactList& contacts, const std::vector<Eigen::VectorXd>& x, ConstraintRows& rows) {
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     check_frame(contacts[i], i);
-    append(contacts[i], {contacts[i].normal.dot(separation(contacts[i], x)), 0.0, 0.0}, rows);
+    append(contacts[i], {contacts[i].normal.dot(separation(contacts[i], x)) + contacts[i].gap_offset, 0.0, 0.0}, rows);
   }
 }
 
