@@ -1,6 +1,9 @@
 /// @file generate_box.cpp
 /// Structured tetrahedral mesh of a box: a grid of hexahedra, each cut into the 6 tetrahedra of its
-/// Kuhn (Freudenthal) subdivision along the main diagonal, which conforms across neighbouring cells.
+/// Kuhn (Freudenthal) subdivision along a main diagonal. The cells are mirrored by the parity of their
+/// index along each axis, so neighbours are mirror images across their shared face (which keeps the mesh
+/// conforming) and the mesh has the box's mirror symmetries: an unmirrored Kuhn grid shares one diagonal
+/// direction everywhere and couples the axes (a cantilever bent in z also moved 7% sideways in y).
 
 #include <array>
 #include <cmath>
@@ -58,14 +61,22 @@ Eigen::MatrixX4i kuhn_tets(const std::array<Index, 3>& n) {
   for (Index k = 0; k < n[2]; ++k) {
     for (Index j = 0; j < n[1]; ++j) {
       for (Index i = 0; i < n[0]; ++i) {
+        const std::array<Index, 3> cell{i, j, k};
+        const std::array<bool, 3> flip{i % 2 == 1, j % 2 == 1, k % 2 == 1};
+        const bool mirrored = (flip[0] != flip[1]) != flip[2];  // an odd number of reflections
+        const auto corner = [&](const std::array<Index, 3>& local) {
+          std::array<Index, 3> c{};
+          for (std::size_t a = 0; a < 3; ++a) c[a] = cell[a] + (flip[a] ? 1 - local[a] : local[a]);
+          return node(c);
+        };
         for (std::size_t p = 0; p < kPermutations.size(); ++p) {
-          std::array<Index, 3> c{i, j, k};
-          T(t, 0) = node(c);
+          std::array<Index, 3> local{0, 0, 0};
+          T(t, 0) = corner(local);
           for (Index step = 0; step < 3; ++step) {
-            ++c[kPermutations[p][static_cast<std::size_t>(step)]];
-            T(t, step + 1) = node(c);
+            ++local[kPermutations[p][static_cast<std::size_t>(step)]];
+            T(t, step + 1) = corner(local);
           }
-          if (p >= 3) std::swap(T(t, 2), T(t, 3));
+          if ((p >= 3) != mirrored) std::swap(T(t, 2), T(t, 3));
           ++t;
         }
       }
