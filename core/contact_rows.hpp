@@ -5,7 +5,8 @@
 /// DoFs, body < 0; a rigid 3-DoF fingertip is a body whose point is node 0 with weight 1).
 ///
 /// With r(x) = p_a(x) − p_b(x):
-///   normal:   δ_n(x) = n·r(x): the gap at x (≥ 0 separated, < 0 interpenetrating), mm;
+///   normal:   δ_n(x) = n·r(x) + gap_offset: the gap at x (≥ 0 separated, < 0 interpenetrating), mm;
+///             gap_offset (ContactPoint) carries what the positions do not show (contact distance, radius);
 ///   tangents: δ_tk(x) = t_k·(r(x) − r(x_anchor)), k = 1, 2: the relative tangential displacement of the two
 ///             points since the anchor configuration, mm.
 /// H = ∂δ/∂x: ±n (±t_k) times the points' barycentric weights, + on a's nodes, − on b's. λ_n ≥ 0 pushes a
@@ -28,7 +29,8 @@ namespace softinv {
 Vec3 contact_gaps(const ContactPoint& contact, const std::vector<Eigen::VectorXd>& x,
                   const std::vector<Eigen::VectorXd>& x_anchor);
 
-/// Appends 3 rows per contact, in list order (normal, t1, t2), with the anchor at x: δ_free = (n·r(x), 0, 0).
+/// Appends 3 rows per contact, in list order (normal, t1, t2), with the anchor at x:
+/// δ_free = (n·r(x) + gap_offset, 0, 0).
 /// Throws InvalidArgument naming the contact when its frame (n, t1, t2) is not orthonormal within 1e-6.
 void add_contact_rows(const ContactList& contacts, const std::vector<Eigen::VectorXd>& x, ConstraintRows& rows);
 

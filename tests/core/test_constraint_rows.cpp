@@ -240,7 +240,9 @@ struct ContactScene {
     c.b = BodyPoint{};
     c.b.fixed_position = Vec3(1.0, 2.0, -0.5);
     frame(c, Vec3(0.0, 0.0, 1.0));
+    c.gap_offset = -0.25;  // a contact distance of 0.25 mm
     contacts.push_back(c);
+    c.gap_offset = 0.0;
     c.a = embed_point(a, Vec3(4.0, 3.0, 9.0), 0, "contact");  // against the fingertip's position
     c.b = node_point(2, 0);
     frame(c, Vec3(-1.0, 0.5, 0.2));
@@ -281,7 +283,7 @@ TEST(ContactRows, WithoutAnchorTangentsStartAtZeroAndNormalIsTheGap) {
   for (std::size_t i = 0; i < s.contacts.size(); ++i) {
     const ContactPoint& c = s.contacts[i];
     const Index r = 3 * static_cast<Index>(i);
-    const double gap = c.normal.dot(point_position(c.a, s.x) - point_position(c.b, s.x));
+    const double gap = c.normal.dot(point_position(c.a, s.x) - point_position(c.b, s.x)) + c.gap_offset;
     EXPECT_EQ(rows.delta(r), gap);
     EXPECT_EQ(rows.delta(r + 1), 0.0);
     EXPECT_EQ(rows.delta(r + 2), 0.0);
