@@ -75,8 +75,9 @@ BodySettings ring_body_settings() {
   return s;
 }
 
-std::vector<Index> ring_contact_nodes(const TetMesh& mesh, int sectors) {
+std::vector<Index> ring_contact_nodes(const TetMesh& mesh, int sectors, int levels) {
   if (sectors < 3) throw InvalidArgument("ring_contact_nodes: expected sectors >= 3, got " + std::to_string(sectors));
+  if (levels < 2) throw InvalidArgument("ring_contact_nodes: expected levels >= 2, got " + std::to_string(levels));
   const double radius = max_radius(mesh);
   // Outer-cylinder nodes: within 2 % of the outer radius (gmsh puts them on the cylinder to round-off).
   std::vector<Index> rim;
@@ -88,7 +89,10 @@ std::vector<Index> ring_contact_nodes(const TetMesh& mesh, int sectors) {
   std::vector<Index> nodes;
   for (int k = 0; k < sectors; ++k) {
     const double theta = 2.0 * std::numbers::pi * k / sectors;
-    for (const double z : {z_min, 0.5 * (z_min + z_max), z_max}) nodes.push_back(nearest_rim_node(mesh, rim, radius, theta, z));
+    for (int l = 0; l < levels; ++l) {
+      const double z = z_min + (z_max - z_min) * l / (levels - 1);
+      nodes.push_back(nearest_rim_node(mesh, rim, radius, theta, z));
+    }
   }
   std::sort(nodes.begin(), nodes.end());
   nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
@@ -117,8 +121,11 @@ CircularRobot::CircularRobot(const RobotOptions& options, const CircularScenario
   const Vec3 n = plane.normal.normalized();
   const Eigen::VectorXd heights = mesh.V * n;
   plane.point = heights.minCoeff() * n;
-  scene_.plane_contacts.push_back({0, ring_contact_nodes(mesh, scenario.collision_sectors), plane});
+  scene_.plane_contacts.push_back({0, ring_contact_nodes(mesh, scenario.collision_sectors, scenario.collision_levels), plane});
   scene_.proximity = {scenario.alarm_distance, kContactDistance};
+  // As SOFA: candidates within the alarm distance at the step's start, not those that gravity's free fall
+  // (h² g = 0.9 mm a step) brings near the slope, which would add the rim's next angle most of the time.
+  scene_.contact_detection = ContactDetection::StepStart;
 
   for (auto& cable : wheel_cables(mesh, 0)) scene_.actuators.emplace_back(std::move(cable));
   PositionEffector effector = PositionEffector::at_centre(0, mesh.num_nodes());

@@ -27,24 +27,30 @@ TetMesh ring_mesh(const RobotOptions& options);
 BodySettings ring_body_settings();
 
 /// Collision candidates on the ring's outer cylinder, as coarse as the published scene's collision surface
-/// (wheel_collision.stl: 22 points around the rim on 3 levels): for each of `sectors` equally spaced angles
-/// and each level z ∈ {z_min, (z_min + z_max)/2, z_max}, the outer-surface node nearest (in mm along the
-/// surface) to that angle and level. Sorted, unique.
+/// (wheel_collision.stl: 22 points around the rim): for each of `sectors` equally spaced angles and each of
+/// `levels` evenly spaced heights z_min … z_max, the outer-surface node nearest (in mm along the surface) to
+/// that angle and height. Sorted, unique.
 /// @param[in] mesh     the ring, axis z
 /// @param[in] sectors  number of angles around the rim, ≥ 3
-std::vector<Index> ring_contact_nodes(const TetMesh& mesh, int sectors);
+/// @param[in] levels   number of heights, ≥ 2 (2: the rim's two edge circles)
+std::vector<Index> ring_contact_nodes(const TetMesh& mesh, int sectors, int levels);
 
 /// The circular robot's default scenario, times in steps of dt = 0.01 s.
 struct CircularScenario {
   int settle_steps = 20;      ///< target held at the rest barycentre while the ring settles on the slope
   int ramp_up_steps = 150;    ///< the target moves uphill by `up_distance` over these steps
   double up_distance = 40.0;  ///< mm along u
-  int hold_steps = 30;        ///< target held at the top
+  int hold_steps = 20;        ///< target held at the top
   int ramp_down_steps = 100;  ///< the target moves back down by `down_distance` over these steps
   double down_distance = 20.0;  ///< mm along −u
-  int final_steps = 50;       ///< target held at the end
-  int collision_sectors = 22;    ///< angles of the collision candidates around the rim (ring_contact_nodes)
-  double alarm_distance = 0.2;   ///< proximity alarm distance, mm
+  int final_steps = 30;       ///< target held at the end
+  /// Collision candidates (ring_contact_nodes): `collision_sectors` angles × `collision_levels` heights.
+  /// 18 × 2 (every 20° on both rim edges) rolls and gives the paper's contact count. SOFA's collision surface
+  /// has 22 angles; with 22 the flattened ring rests on two angles nearly always (4 contacts, 12 variables);
+  /// with 16 the 22.5° polygon is too coarse for the cables to tip it over an edge (it stays on a face).
+  int collision_sectors = 18;
+  int collision_levels = 2;
+  double alarm_distance = 0.1;   ///< proximity alarm distance at the step's start, mm
   /// ε, scaled by ‖Q‖∞ / ‖Waa‖∞ each step. The published 2 is for the reference's scaling, which divides by
   /// the norm of the whole actuator-and-contact block of W (SoftRobots.Inverse, actuatorsOnly = false);
   /// ours divides by the actuator block only, so 2 here regularises far more: the ring then only slows
