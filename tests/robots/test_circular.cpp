@@ -160,12 +160,12 @@ TEST(CircularRobot, ReferenceMeshHasTheReferenceDofs) {
 TEST(WheelRobot, TracksItsTargetWithoutContacts) {
   const auto robot = make_wheel_robot({});
   EXPECT_TRUE(robot->scene().plane_contacts.empty());
-  // The drop and the first half of the sway (120 of the 300 default steps keep the test short under ASan).
-  const RunSummary run_summary = run(*robot, 120);
+  // The drop and the first quarter of the sway (80 of the 300 default steps keep the test short under ASan).
+  const RunSummary run_summary = run(*robot, 80);
   const auto& m = run_summary.measures;
-  // The target moves at most 0.1 mm per step; the rim's top follows within 0.5 mm (quasi-static, the ring
+  // The target moves at most 0.1 mm per step; the rim's top follows within 0.05 mm (quasi-static, the ring
   // is soft and damped); a wrong cable sign would leave it mm away.
-  constexpr double kTrackingTolerance = 0.5;  // mm
+  constexpr double kTrackingTolerance = 0.05;  // mm (measured 6e-4: ε = 1e-3 and the corotational nonlinearity)
   EXPECT_LE(m["mean_error"].get<double>(), kTrackingTolerance) << m.dump();
   EXPECT_LE(m["final_error"].get<double>(), kTrackingTolerance) << m.dump();
 }
