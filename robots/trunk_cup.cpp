@@ -1,0 +1,223 @@
+#include "robots/trunk_cup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "core/cable_actuator.hpp"
+#include "core/collision_surface.hpp"
+#include "core/errors.hpp"
+#include "core/mesh_generation.hpp"
+#include "core/mesh_io.hpp"
+#include "robots/robot_catalog.hpp"
+
+namespace softinv::robots {
+
+namespace {
+
+constexpr double kCupYoung = 1000.0;  // kPa: a stiff rubber, stiffer than the trunk so that the trunk does the bending
+constexpr double kCupPoisson = 0.3;
+constexpr double kCupMass = 0.01;     // kg
+constexpr double kRayleigh = 0.1;     // α_m and α_k, as the trunk
+constexpr double kGravity = 9810.0;   // mm/s², along −y
+constexpr double kBaseBox = 20.0;     // mm: the fixed box [−20, 20]² × [0, 20]
+constexpr double kMinTrunkLength = 100.0;  // mm: a mesh shorter than this is not a trunk along +z
+// Chord sagitta of the cup's inner wall between surface nodes (h² / 8r ≈ 4.3² / 176 ≈ 0.1 mm): the cup is
+// lowered by this much more so that no trunk node starts inside the wall between two of its nodes.
+constexpr double kPlacementMargin = 0.15;  // mm
+
+Vec3 mean_of(const Eigen::VectorXd& x, const std::vector<Index>& nodes) {
+  Vec3 s = Vec3::Zero();
+  for (const Index i : nodes) s += x.segment<3>(3 * i);
+  return s / static_cast<double>(nodes.size());
+}
+
+Index nearest_node(const TetMesh& mesh, const Vec3& p) {
+  Index best = 0;
+  (mesh.V.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
+  return best;
+}
+
+/// Smooth 0 → 1 over [0, len] steps (cubic smoothstep, zero slope at both ends).
+double smooth_ramp(int s, int len) {
+  if (len <= 0) return s >= 0 ? 1.0 : 0.0;
+  const double u = std::clamp(static_cast<double>(s) / len, 0.0, 1.0);
+  return u * u * (3.0 - 2.0 * u);
+}
+
+}  // namespace
+
+TetMesh trunk_mesh(const RobotOptions& options) {
+  if (!(options.size > 0.0) || !std::isfinite(options.size)) {
+    throw InvalidArgument("trunk_mesh: expected a finite size > 0, got " + std::to_string(options.size));
+  }
+  TetMesh mesh = options.mesh.empty() ? generate_mesh_scaled(TrunkParams{}, options.size).mesh : read_mesh(options.mesh);
+  if (mesh.num_nodes() == 0 || mesh.V.col(2).maxCoeff() < kMinTrunkLength) {
+    throw InvalidArgument("trunk_mesh: expected a trunk along +z reaching z >= " + std::to_string(kMinTrunkLength) +
+                          " mm, got " + std::to_string(mesh.num_nodes()) + " nodes reaching z = " +
+                          std::to_string(mesh.num_nodes() > 0 ? mesh.V.col(2).maxCoeff() : 0.0));
+  }
+  return mesh;
+}
+
+BodySettings trunk_body_settings() {
+  BodySettings s;
+  s.model = ElasticModel::Corotational;
+  s.mass_model = MassModel::Uniform;
+  s.total_mass = 0.042;
+  s.rayleigh_mass = kRayleigh;
+  s.rayleigh_stiffness = kRayleigh;
+  s.gravity = Vec3(0.0, -kGravity, 0.0);
+  return s;
+}
+
+std::vector<Index> trunk_base_nodes(const TetMesh& mesh) {
+  std::vector<Index> nodes;
+  for (Index i = 0; i < mesh.num_nodes(); ++i) {
+    const Vec3 p = mesh.V.row(i).transpose();
+    if (std::abs(p.x()) <= kBaseBox && std::abs(p.y()) <= kBaseBox && p.z() >= 0.0 && p.z() <= kBaseBox) {
+      nodes.push_back(i);
+    }
+  }
+  if (nodes.empty()) throw MeshError("trunk_base_nodes: no node in the base box [-20, 20]^2 x [0, 20]");
+  return nodes;
+}
+
+double TrunkCupScenario::pitch_at(int step) const {
+  const int tilt_start = settle_steps, back_start = settle_steps + tilt_steps + hold_steps;
+  const double up = smooth_ramp(step - tilt_start, tilt_steps), down = smooth_ramp(step - back_start, back_steps);
+  return (up - down) * tilt_deg * std::numbers::pi / 180.0;
+}
+
+void TrunkCupRobot::place_cup(TetMesh& cup, const TetMesh& trunk) const {
+  const CupParams params;
+  const double inner_radius = params.outer_radius - params.wall;
+  const double tip = trunk.V.col(2).maxCoeff();
+  // Turn by 180° about y (x → −x, z → −z): the opening faces the base, the bottom's inner face at z = −bottom.
+  cup.V.col(0) *= -1.0;
+  cup.V.col(2) *= -1.0;
+  const double dz = tip + scenario_.tip_clearance + params.bottom;
+  const double z_open = dz - params.height;
+  double y_top = -std::numeric_limits<double>::infinity();
+  for (Index i = 0; i < trunk.num_nodes(); ++i) {
+    if (trunk.V(i, 2) >= z_open) y_top = std::max(y_top, trunk.V(i, 1));
+  }
+  const Vec3 shift(0.0, y_top - inner_radius - kPlacementMargin, dz);
+  cup.V.rowwise() += shift.transpose();
+}
+
+TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario& scenario) : scenario_(scenario) {
+  const TetMesh trunk = trunk_mesh(options);
+  const CupParams params;
+  TetMesh cup = generate_mesh_scaled(params, options.size).mesh;
+  // Bottom and rim node sets (for the axis), and the controlled points, in the cup's own frame.
+  for (Index i = 0; i < cup.num_nodes(); ++i) {
+    if (cup.V(i, 2) <= params.bottom) cup_bottom_.push_back(i);
+    if (cup.V(i, 2) >= params.height - 1e-6 * params.height) cup_rim_.push_back(i);
+  }
+  if (cup_bottom_.empty() || cup_rim_.empty()) throw MeshError("trunk-cup: the cup has no bottom or rim node");
+  std::vector<Index> controlled{nearest_node(cup, Vec3::Zero())};
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 3.0;
+    controlled.push_back(nearest_node(cup, Vec3(params.outer_radius * std::cos(a), params.outer_radius * std::sin(a), params.height)));
+  }
+  place_cup(cup, trunk);
+
+  auto trunk_body = std::make_unique<DeformableBody>(trunk, trunk_young, trunk_poisson, trunk_body_settings());
+  trunk_body->fix_nodes(trunk_base_nodes(trunk));
+  BodySettings cup_settings = trunk_body_settings();
+  cup_settings.total_mass = kCupMass;
+  auto cup_body = std::make_unique<DeformableBody>(cup, kCupYoung, kCupPoisson, cup_settings);
+  for (auto& cable : trunk_cables(trunk, 0)) scene_.actuators.emplace_back(std::move(cable));
+
+  rest_barycentre_ = cup.V.colwise().mean().transpose();
+  rest_axis_ = (mean_of(cup_body->x, cup_bottom_) - mean_of(cup_body->x, cup_rim_)).normalized();
+  pivot_ = Vec3(0.0, 0.0, rest_barycentre_.z());
+  for (const Index i : controlled) {
+    PositionEffector e = PositionEffector::at_node(1, i);
+    rest_targets_.push_back(cup.V.row(i).transpose());
+    e.set_target(rest_targets_.back());
+    scene_.effectors.push_back(std::move(e));
+  }
+  // Both directions: the cup's surface nodes against the trunk's triangles and the trunk's distal surface
+  // nodes (those that can reach the cup) against the cup's triangles.
+  std::vector<Index> trunk_nodes;
+  const double z_open = cup.V.col(2).minCoeff() - scenario.alarm_distance;
+  for (const Index i : surface_nodes(trunk.surface)) {
+    if (trunk.V(i, 2) >= z_open) trunk_nodes.push_back(i);
+  }
+  scene_.mesh_contacts.push_back({1, surface_nodes(cup.surface), 0});
+  scene_.mesh_contacts.push_back({0, std::move(trunk_nodes), 1});
+  scene_.proximity = {scenario.alarm_distance, scenario.contact_distance};
+  scene_.deformables.push_back(std::move(trunk_body));
+  scene_.deformables.push_back(std::move(cup_body));
+  scene_.control.energy_weight = scenario.energy_weight;
+  scene_.control.scale_energy_weight = true;
+  scene_.control.min_total_normal_force = scenario.min_normal_force;
+  scene_.dt = 0.01;
+}
+
+Vec3 TrunkCupRobot::rotated(const Vec3& p, double pitch) const {
+  // Positive pitch lifts the cup's bottom (at +z of the pivot): a rotation by −pitch about +x.
+  return pivot_ + Eigen::AngleAxisd(-pitch, Vec3::UnitX()) * (p - pivot_);
+}
+
+Vec3 TrunkCupRobot::cup_barycentre() const {
+  const Eigen::VectorXd& x = scene_.deformables[1]->x;
+  return x.reshaped(3, x.size() / 3).rowwise().mean();
+}
+
+Vec3 TrunkCupRobot::cup_axis() const {
+  const Eigen::VectorXd& x = scene_.deformables[1]->x;
+  return (mean_of(x, cup_bottom_) - mean_of(x, cup_rim_)).normalized();
+}
+
+void TrunkCupRobot::update_targets(int step, double /*time*/) {
+  pitch_ = scenario_.pitch_at(step);
+  for (std::size_t k = 0; k < rest_targets_.size(); ++k) scene_.effectors[k].set_target(rotated(rest_targets_[k], pitch_));
+}
+
+void TrunkCupRobot::observe(const StepRecord& record) {
+  ++steps_;
+  const Vec3 target = rotated(rest_barycentre_, pitch_);
+  const Vec3 c = cup_barycentre();
+  const double e = (c - target).norm();
+  com_sum_ += e;
+  com_sq_ += e * e;
+  com_max_ = std::max(com_max_, e);
+  const Vec3 target_axis = Eigen::AngleAxisd(-pitch_, Vec3::UnitX()) * rest_axis_;
+  const double o = std::atan2(cup_axis().cross(target_axis).norm(), cup_axis().dot(target_axis)) * 180.0 / std::numbers::pi;
+  ori_sum_ += o;
+  ori_sq_ += o * o;
+  if (target.y() - c.y() > scenario_.drop_band) dropped_ = true;
+  contacts_sum_ += record.contacts;
+  contacts_max_ = std::max(contacts_max_, record.contacts);
+  contacts_min_ = contacts_min_ < 0 ? record.contacts : std::min(contacts_min_, record.contacts);
+  if (record.status != qpcc::Status::solved) ++unsolved_steps_;
+  if (record.actuator_values.size() > 0) max_shortening_ = std::max(max_shortening_, record.actuator_values.maxCoeff());
+}
+
+nlohmann::json TrunkCupRobot::measures() const {
+  const double n = std::max(steps_, 1);
+  const auto stddev = [n](double sum, double sq) { return std::sqrt(std::max(0.0, sq / n - (sum / n) * (sum / n))); };
+  const double mean_contacts = static_cast<double>(contacts_sum_) / n;
+  return {{"cup_dropped", dropped_},
+          {"com_error_mean", com_sum_ / n},
+          {"com_error_std", stddev(com_sum_, com_sq_)},
+          {"com_error_max", com_max_},
+          {"orientation_error_mean_deg", ori_sum_ / n},
+          {"orientation_error_std_deg", stddev(ori_sum_, ori_sq_)},
+          {"mean_contacts", mean_contacts},
+          {"mean_contact_variables", 3.0 * mean_contacts},
+          {"max_contacts", contacts_max_},
+          {"min_contacts", std::max<Index>(contacts_min_, 0)},
+          {"unsolved_steps", unsolved_steps_},
+          {"max_cable_shortening", max_shortening_}};
+}
+
+std::unique_ptr<Robot> make_trunk_cup_robot(const RobotOptions& options) {
+  return std::make_unique<TrunkCupRobot>(options);
+}
+
+}  // namespace softinv::robots

@@ -1,0 +1,104 @@
+#pragma once
+/// @file trunk_cup.hpp
+/// The trunk-cup robot of the paper (section IV, Fig. 8 and 10, Table I): a cable-driven trunk holds a
+/// deformable cup against gravity through mesh-against-mesh sticking contacts and re-orients it; and the trunk
+/// pieces shared with the contact-free `trunk` tutorial (robots/trunk.cpp).
+///
+/// Geometry. The trunk lies along +z (base z = 0, tip z ≈ 195), its base box [−20, 20]² × [0, 20] fixed;
+/// gravity 9810 mm/s² along −y. The cup (generate_cup, axis +z, bottom at z ∈ [0, bottom]) is turned by 180°
+/// about y so that its opening faces the base, and slid over the trunk's distal part: its bottom's inner face
+/// `tip_clearance` mm beyond the trunk's tip, its axis parallel to the trunk's and lowered so that the inner
+/// wall's top line rests on the highest trunk node under it. The cup thus hangs on the trunk as a ring on a
+/// finger, in contact from the first step (gap 0), with its barycentre below the supporting line (a stable
+/// set-up; resting it on top of the trunk is not: nothing resists its roll about the contact line).
+///
+/// Control: 4 controlled points on the cup (nodes nearest to the bottom's outer centre and to three points
+/// of its rim), their targets the rest positions turned by a pitch angle θ(t) about the x-parallel axis
+/// through the trunk's axis at the cup's middle (the cup tilts by up to `tilt_deg` and back); the trunk's 8
+/// published cables; Σ λn ≥ min_total_normal_force keeps the grasp.
+
+#include <vector>
+
+#include "core/deformable_body.hpp"
+#include "core/mesh.hpp"
+#include "robots/robot.hpp"
+
+namespace softinv::robots {
+
+/// The trunk: generate_mesh_scaled(TrunkParams{}, options.size) (709 nodes at size 1 within 15 %), or the
+/// mesh file options.mesh (e.g. shared/meshes/trunk.vtk). Throws InvalidArgument on a size ≤ 0 or a mesh
+/// that does not reach z ≥ 100 mm (not a trunk along +z).
+TetMesh trunk_mesh(const RobotOptions& options);
+
+/// The published trunk body: corotational, E = 450 kPa, ν = 0.45 (set at construction, trunk_young /
+/// trunk_poisson), uniform total mass 0.042 kg, Rayleigh mass and stiffness 0.1 each, gravity (0, −9810, 0).
+BodySettings trunk_body_settings();
+inline constexpr double trunk_young = 450.0;  ///< kPa
+inline constexpr double trunk_poisson = 0.45;
+
+/// The published fixed base: nodes in the box [−20, 20] × [−20, 20] × [0, 20] mm. Throws MeshError when
+/// the box holds no node.
+std::vector<Index> trunk_base_nodes(const TetMesh& mesh);
+
+/// The trunk-cup default scenario, times in steps of dt = 0.01 s.
+struct TrunkCupScenario {
+  int settle_steps = 30;       ///< targets at the cup's rest pose while the trunk takes the load
+  int tilt_steps = 60;         ///< the pitch goes 0 → tilt_deg over these steps (smooth ramp)
+  int hold_steps = 20;         ///< held at tilt_deg
+  int back_steps = 60;         ///< tilt_deg → 0
+  int final_steps = 30;        ///< held at 0
+  double tilt_deg = 10.0;      ///< largest pitch of the cup, degrees (+: the cup's bottom goes up)
+  double tip_clearance = 1.0;  ///< mm between the trunk's tip and the cup's inner bottom face
+  double alarm_distance = 1.0;     ///< proximity alarm, mm
+  double contact_distance = 0.0;   ///< mm
+  double min_normal_force = 100.0; ///< Σ λn ≥ this, mN (the cup weighs 98 mN)
+  double energy_weight = 1e-3;     ///< ε, scaled by ‖Q‖∞ / ‖Waa‖∞ (the published 0.1 assumes SOFA's scaling by the whole W: here it lets the trunk sag)
+  double drop_band = 10.0;         ///< mm: the cup is dropped once its barycentre is this far below its target
+
+  [[nodiscard]] int total_steps() const { return settle_steps + tilt_steps + hold_steps + back_steps + final_steps; }
+  /// Target pitch at `step` (1-based), radians.
+  [[nodiscard]] double pitch_at(int step) const;
+};
+
+/// The cup (chosen, the paper gives none): E = 1000 kPa, ν = 0.3, total mass 0.01 kg, Rayleigh 0.1 each,
+/// the trunk's gravity; generate_mesh_scaled(CupParams{}, size) (1255 nodes at size 1 within 15 %).
+/// Measures: cup_dropped, com_error_mean / _std (‖cup barycentre − its target‖, mm), orientation_error_mean_deg
+/// / _std_deg (angle between the cup's axis, bottom-barycentre minus rim-barycentre, and the target's), contact
+/// counts (contact variables = 3 × contacts), unsolved steps and the largest cable shortening.
+class TrunkCupRobot final : public Robot {
+ public:
+  explicit TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario& scenario = {});
+
+  [[nodiscard]] std::string name() const override { return "trunk-cup"; }
+  [[nodiscard]] int default_steps() const override { return scenario_.total_steps(); }
+  void update_targets(int step, double time) override;
+  void observe(const StepRecord& record) override;
+  [[nodiscard]] nlohmann::json measures() const override;
+  [[nodiscard]] std::vector<std::string> body_names() const override { return {"trunk", "cup"}; }
+
+  /// The cup's barycentre and axis (unit, bottom minus rim) at its current positions.
+  [[nodiscard]] Vec3 cup_barycentre() const;
+  [[nodiscard]] Vec3 cup_axis() const;
+
+ private:
+  /// Rotation by `pitch` (rad) about the x-parallel axis through pivot_.
+  [[nodiscard]] Vec3 rotated(const Vec3& p, double pitch) const;
+  void place_cup(TetMesh& cup, const TetMesh& trunk) const;
+
+  TrunkCupScenario scenario_;
+  Vec3 pivot_ = Vec3::Zero();
+  std::vector<Vec3> rest_targets_;
+  Vec3 rest_barycentre_ = Vec3::Zero();
+  Vec3 rest_axis_ = Vec3::UnitZ();
+  std::vector<Index> cup_bottom_, cup_rim_;
+  double pitch_ = 0.0;
+  // measures
+  int steps_ = 0;
+  bool dropped_ = false;
+  double com_sum_ = 0.0, com_sq_ = 0.0, ori_sum_ = 0.0, ori_sq_ = 0.0, com_max_ = 0.0;
+  Index contacts_sum_ = 0, contacts_max_ = 0, contacts_min_ = -1;
+  int unsolved_steps_ = 0;
+  double max_shortening_ = 0.0;
+};
+
+}  // namespace softinv::robots
