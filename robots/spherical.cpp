@@ -79,15 +79,21 @@ double SphericalScenario::progress_at(int step) const {
   return std::clamp(static_cast<double>(step - settle_steps) / roll_steps, 0.0, 1.0);
 }
 
-std::vector<Index> spaced_nodes(const Eigen::MatrixX3d& V, const std::vector<Index>& nodes, double spacing) {
-  if (!(spacing >= 0.0)) throw InvalidArgument("spaced_nodes: expected spacing >= 0, got " + std::to_string(spacing));
-  std::vector<Index> kept;
-  for (const Index i : nodes) {
-    const bool far = std::all_of(kept.begin(), kept.end(),
-                                 [&](Index j) { return (V.row(i) - V.row(j)).norm() >= spacing; });
-    if (far) kept.push_back(i);
+std::vector<Index> spread_nodes(const Eigen::MatrixX3d& V, const std::vector<Index>& nodes, int count) {
+  if (count < 1) throw InvalidArgument("spread_nodes: expected count >= 1, got " + std::to_string(count));
+  if (nodes.empty()) return {};
+  std::vector<double> distance(nodes.size(), std::numeric_limits<double>::infinity());
+  std::vector<Index> chosen;
+  std::size_t next = 0;
+  while (chosen.size() < std::min(nodes.size(), static_cast<std::size_t>(count))) {
+    chosen.push_back(nodes[next]);
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      distance[k] = std::min(distance[k], (V.row(nodes[k]) - V.row(nodes[next])).norm());
+    }
+    next = static_cast<std::size_t>(std::max_element(distance.begin(), distance.end()) - distance.begin());
   }
-  return kept;
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
 }
 
 Vec3 rolled_point(const Vec3& p0, const Vec3& c0, const Vec3& d, const Vec3& n, double r, double s) {
@@ -139,7 +145,7 @@ SphericalRobot::SphericalRobot(const RobotOptions& options, const SphericalScena
   scene_.actuators.emplace_back(PressureActuator(0, cavity_surface(mesh, params), body->x, pressure));
 
   scene_.plane_contacts.push_back(
-      {0, spaced_nodes(mesh.V, outer_nodes, scenario.candidate_spacing), PlaneObstacle{Vec3(0.0, 0.0, z_min), Vec3::UnitZ()}});
+      {0, spread_nodes(mesh.V, outer_nodes, scenario.candidate_count), PlaneObstacle{Vec3(0.0, 0.0, z_min), Vec3::UnitZ()}});
   scene_.proximity = {scenario.alarm_distance, kContactDistance};
   scene_.contact_detection = ContactDetection::StepStart;
 

@@ -22,7 +22,7 @@ namespace softinv::robots {
 struct SphericalScenario {
   int settle_steps = 20;        ///< targets held at rest while the body settles on the ground
   int roll_steps = 150;         ///< the targets roll toward the goal over these steps
-  int hold_steps = 30;          ///< targets held at the goal
+  int hold_steps = 50;          ///< targets held at the goal
   /// mm along d from the rest barycentre; ≤ 0: one roll over the first edge, to the next face (the distance
   /// between the two faces' centroids, twice the face inradius: 24.3 mm at R = 40)
   double goal_distance = 0.0;
@@ -34,7 +34,7 @@ struct SphericalScenario {
   double total_mass = 0.1;      ///< kg
   double rayleigh_mass = 0.1;   ///< α_m, 1/s
   double rayleigh_stiffness = 0.1;   ///< α_k, s
-  double candidate_spacing = 9.0;    ///< collision candidates: outer-surface nodes at least this far apart, mm
+  int candidate_count = 180;         ///< collision candidates: this many outer-surface nodes, spread out (spread_nodes)
   double alarm_distance = 0.5;       ///< mm
   double energy_weight = 0.1;        ///< ε (scaled by ‖Q‖∞ / ‖Waa‖∞); see the report on its range
   double max_target_shift = 2.0;     ///< effector target clamp per step, mm
@@ -44,9 +44,13 @@ struct SphericalScenario {
   [[nodiscard]] double progress_at(int step) const;
 };
 
-/// A greedy subset of `nodes` at least `spacing` mm apart (in the order given: a node is kept when it is
-/// farther than `spacing` from every node kept before). @param[in] V (#V × 3) positions, mm
-std::vector<Index> spaced_nodes(const Eigen::MatrixX3d& V, const std::vector<Index>& nodes, double spacing);
+/// Farthest-point sampling: `count` of `nodes`, starting from the first, each next one the node farthest
+/// from those already chosen (ties: the first in `nodes`). All of `nodes` when count ≥ their number.
+/// @param[in] V      (#V × 3) positions, mm
+/// @param[in] nodes  candidate node indices (rows of V)
+/// @param[in] count  ≥ 1, else InvalidArgument
+/// @return  the chosen nodes, sorted
+std::vector<Index> spread_nodes(const Eigen::MatrixX3d& V, const std::vector<Index>& nodes, int count);
 
 /// Position of a point p attached to a rigid sphere of radius r whose centre moved from c0 by s along the
 /// ground direction d without slipping on the ground of normal n: c0 + s d + R (p0 − c0), R the rotation
