@@ -17,10 +17,10 @@ namespace softinv::robots {
 
 namespace {
 
-constexpr double kYoung = 500.0;             // kPa
+constexpr double kYoung = 500.0;  // kPa
 constexpr double kPoisson = 0.3;
-constexpr double kMaxTargetShift = 5.0;      // mm per step (SoftRobots.Inverse maxShiftToTarget)
-constexpr double kContactDistance = 0.0;     // mm
+constexpr double kMaxTargetShift = 5.0;   // mm per step (SoftRobots.Inverse maxShiftToTarget)
+constexpr double kContactDistance = 0.0;  // mm
 
 double radius_xy(const TetMesh& mesh, Index i) { return std::hypot(mesh.V(i, 0), mesh.V(i, 1)); }
 
@@ -36,7 +36,8 @@ Vec3 barycentre(const Eigen::VectorXd& x) {
 }
 
 /// The outer-surface node nearest (along the surface, mm) to angle `theta` and height `z`.
-Index nearest_rim_node(const TetMesh& mesh, const std::vector<Index>& rim, double radius, double theta, double z) {
+Index nearest_rim_node(const TetMesh& mesh, const std::vector<Index>& rim, double radius, double theta,
+                       double z) {
   Index best = rim.front();
   double best_d = std::numeric_limits<double>::infinity();
   for (const Index i : rim) {
@@ -56,10 +57,11 @@ TetMesh ring_mesh(const RobotOptions& options) {
   if (!(options.size > 0.0) || !std::isfinite(options.size)) {
     throw InvalidArgument("ring_mesh: expected a finite size > 0, got " + std::to_string(options.size));
   }
-  TetMesh mesh = options.mesh.empty() ? generate_mesh_scaled(RingParams{}, options.size).mesh : read_mesh(options.mesh);
+  TetMesh mesh =
+      options.mesh.empty() ? generate_mesh_scaled(RingParams{}, options.size).mesh : read_mesh(options.mesh);
   if (mesh.num_nodes() == 0 || max_radius(mesh) < 1.0) {
-    throw InvalidArgument("ring_mesh: expected a ring about the z axis, got " + std::to_string(mesh.num_nodes()) +
-                          " nodes within 1 mm of the axis");
+    throw InvalidArgument("ring_mesh: expected a ring about the z axis, got " +
+                          std::to_string(mesh.num_nodes()) + " nodes within 1 mm of the axis");
   }
   return mesh;
 }
@@ -76,8 +78,10 @@ BodySettings ring_body_settings() {
 }
 
 std::vector<Index> ring_contact_nodes(const TetMesh& mesh, int sectors, int levels) {
-  if (sectors < 3) throw InvalidArgument("ring_contact_nodes: expected sectors >= 3, got " + std::to_string(sectors));
-  if (levels < 2) throw InvalidArgument("ring_contact_nodes: expected levels >= 2, got " + std::to_string(levels));
+  if (sectors < 3)
+    throw InvalidArgument("ring_contact_nodes: expected sectors >= 3, got " + std::to_string(sectors));
+  if (levels < 2)
+    throw InvalidArgument("ring_contact_nodes: expected levels >= 2, got " + std::to_string(levels));
   const double radius = max_radius(mesh);
   // Outer-cylinder nodes: within 2 % of the outer radius (gmsh puts them on the cylinder to round-off).
   std::vector<Index> rim;
@@ -100,14 +104,19 @@ std::vector<Index> ring_contact_nodes(const TetMesh& mesh, int sectors, int leve
 }
 
 double CircularScenario::shift_at(int step) const {
-  const auto ramp = [](int s, int len) { return len > 0 ? std::clamp(static_cast<double>(s) / len, 0.0, 1.0) : 1.0; };
+  const auto ramp = [](int s, int len) {
+    return len > 0 ? std::clamp(static_cast<double>(s) / len, 0.0, 1.0) : 1.0;
+  };
   const int up_start = settle_steps, down_start = settle_steps + ramp_up_steps + hold_steps;
-  return up_distance * ramp(step - up_start, ramp_up_steps) - down_distance * ramp(step - down_start, ramp_down_steps);
+  return up_distance * ramp(step - up_start, ramp_up_steps) -
+         down_distance * ramp(step - down_start, ramp_down_steps);
 }
 
-CircularRobot::CircularRobot(const RobotOptions& options, const CircularScenario& scenario) : scenario_(scenario) {
+CircularRobot::CircularRobot(const RobotOptions& options, const CircularScenario& scenario)
+    : scenario_(scenario) {
   if (!std::isfinite(options.slope_deg) || std::abs(options.slope_deg) >= 45.0) {
-    throw InvalidArgument("circular: expected a slope in (-45, 45) degrees, got " + std::to_string(options.slope_deg));
+    throw InvalidArgument("circular: expected a slope in (-45, 45) degrees, got " +
+                          std::to_string(options.slope_deg));
   }
   const TetMesh mesh = ring_mesh(options);
   outer_radius_ = max_radius(mesh);
@@ -121,7 +130,8 @@ CircularRobot::CircularRobot(const RobotOptions& options, const CircularScenario
   const Vec3 n = plane.normal.normalized();
   const Eigen::VectorXd heights = mesh.V * n;
   plane.point = heights.minCoeff() * n;
-  scene_.plane_contacts.push_back({0, ring_contact_nodes(mesh, scenario.collision_sectors, scenario.collision_levels), plane});
+  scene_.plane_contacts.push_back(
+      {0, ring_contact_nodes(mesh, scenario.collision_sectors, scenario.collision_levels), plane});
   scene_.proximity = {scenario.alarm_distance, kContactDistance};
   // As SOFA: candidates within the alarm distance at the step's start, not those that gravity's free fall
   // (h² g = 0.9 mm a step) brings near the slope, which would add the rim's next angle most of the time.

@@ -37,20 +37,20 @@ std::vector<Index> ring_contact_nodes(const TetMesh& mesh, int sectors, int leve
 
 /// The circular robot's default scenario, times in steps of dt = 0.01 s.
 struct CircularScenario {
-  int settle_steps = 20;      ///< target held at the rest barycentre while the ring settles on the slope
-  int ramp_up_steps = 150;    ///< the target moves uphill by `up_distance` over these steps
-  double up_distance = 40.0;  ///< mm along u
-  int hold_steps = 20;        ///< target held at the top
-  int ramp_down_steps = 100;  ///< the target moves back down by `down_distance` over these steps
+  int settle_steps = 20;        ///< target held at the rest barycentre while the ring settles on the slope
+  int ramp_up_steps = 150;      ///< the target moves uphill by `up_distance` over these steps
+  double up_distance = 40.0;    ///< mm along u
+  int hold_steps = 20;          ///< target held at the top
+  int ramp_down_steps = 100;    ///< the target moves back down by `down_distance` over these steps
   double down_distance = 20.0;  ///< mm along −u
-  int final_steps = 30;       ///< target held at the end
+  int final_steps = 30;         ///< target held at the end
   /// Collision candidates (ring_contact_nodes): `collision_sectors` angles × `collision_levels` heights.
   /// 18 × 2 (every 20° on both rim edges) rolls and gives the paper's contact count. SOFA's collision surface
   /// has 22 angles; with 22 the flattened ring rests on two angles nearly always (4 contacts, 12 variables);
   /// with 16 the 22.5° polygon is too coarse for the cables to tip it over an edge (it stays on a face).
   int collision_sectors = 18;
   int collision_levels = 2;
-  double alarm_distance = 0.1;   ///< proximity alarm distance at the step's start, mm
+  double alarm_distance = 0.1;  ///< proximity alarm distance at the step's start, mm
   /// ε, scaled by ‖Q‖∞ / ‖Waa‖∞ each step. The published 2 is for the reference's scaling, which divides by
   /// the norm of the whole actuator-and-contact block of W (SoftRobots.Inverse, actuatorsOnly = false);
   /// ours divides by the actuator block only, so 2 here regularises far more: the ring then only slows

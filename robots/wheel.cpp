@@ -20,13 +20,13 @@ namespace {
 
 constexpr double kYoung = 500.0;  // kPa, as the circular robot
 constexpr double kPoisson = 0.3;
-constexpr double kEnergyWeight = 1e-3;  // QPInverseProblemSolver's default epsilon (the tutorial sets none)
+constexpr double kEnergyWeight = 1e-3;   // QPInverseProblemSolver's default epsilon (the tutorial sets none)
 constexpr double kMaxTargetShift = 5.0;  // mm per step
 constexpr double kFixedBand = 0.5;       // mm above the lowest node
 constexpr double kDrop = 4.0;            // mm
 constexpr double kSway = 3.0;            // mm
 constexpr int kDropSteps = 50;
-constexpr int kSwayPeriod = 200;         // steps of one full left–right swing
+constexpr int kSwayPeriod = 200;  // steps of one full left–right swing
 constexpr int kSteps = kDropSteps + kSwayPeriod + 50;
 
 /// Node nearest to p, mm.
@@ -81,7 +81,9 @@ class WheelRobot final : public Robot {
   }
 
   [[nodiscard]] nlohmann::json measures() const override {
-    return {{"mean_error", steps_ > 0 ? error_sum_ / steps_ : 0.0}, {"max_error", error_max_}, {"final_error", final_error_}};
+    return {{"mean_error", steps_ > 0 ? error_sum_ / steps_ : 0.0},
+            {"max_error", error_max_},
+            {"final_error", final_error_}};
   }
   [[nodiscard]] std::vector<std::string> body_names() const override { return {"ring"}; }
 
@@ -93,6 +95,8 @@ class WheelRobot final : public Robot {
 
 }  // namespace
 
-std::unique_ptr<Robot> make_wheel_robot(const RobotOptions& options) { return std::make_unique<WheelRobot>(options); }
+std::unique_ptr<Robot> make_wheel_robot(const RobotOptions& options) {
+  return std::make_unique<WheelRobot>(options);
+}
 
 }  // namespace softinv::robots

@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 
 #include "core/compliance_backend.hpp"
@@ -31,7 +31,8 @@ struct RunSummary {
 RunSummary run(Robot& robot, int steps) {
   Scene& s = robot.scene();
   qpcc::PivotingSolver solver;
-  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
+  Simulation sim(
+      s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
   RunSummary out;
   for (int k = 1; k <= steps; ++k) {
     robot.update_targets(k, k * s.dt);
@@ -59,7 +60,8 @@ TEST(CircularRobot, StartsTouchingTheSlope) {
   const Vec3 n = plane.normal.normalized();
   const Eigen::VectorXd& x = s.deformables.front()->x;
   double lowest = std::numeric_limits<double>::infinity();
-  for (Index i = 0; i < x.size() / 3; ++i) lowest = std::min(lowest, n.dot(x.segment<3>(3 * i) - plane.point));
+  for (Index i = 0; i < x.size() / 3; ++i)
+    lowest = std::min(lowest, n.dot(x.segment<3>(3 * i) - plane.point));
   // The plane goes through the lowest node: its height is 0 up to the round-off of n·x at 20 mm.
   constexpr double kRoundOff = 1e-12;
   EXPECT_NEAR(lowest, 0.0, kRoundOff);
@@ -165,7 +167,8 @@ TEST(WheelRobot, TracksItsTargetWithoutContacts) {
   const auto& m = run_summary.measures;
   // The target moves at most 0.1 mm per step; the rim's top follows within 0.05 mm (quasi-static, the ring
   // is soft and damped); a wrong cable sign would leave it mm away.
-  constexpr double kTrackingTolerance = 0.05;  // mm (measured 6e-4: ε = 1e-3 and the corotational nonlinearity)
+  constexpr double kTrackingTolerance =
+      0.05;  // mm (measured 6e-4: ε = 1e-3 and the corotational nonlinearity)
   EXPECT_LE(m["mean_error"].get<double>(), kTrackingTolerance) << m.dump();
   EXPECT_LE(m["final_error"].get<double>(), kTrackingTolerance) << m.dump();
 }
