@@ -15,4 +15,7 @@ void add_compliance_command(CLI::App& app);  // cmd_compliance.cpp: softinv comp
 CLI::App& add_mesh_command(CLI::App& app);
 void add_mesh_generate_command(CLI::App& mesh);  // cmd_mesh_generate.cpp: softinv mesh generate
 
+void add_run_command(CLI::App& app);    // cmd_run.cpp: softinv run ROBOT, softinv robots
+void add_paper_command(CLI::App& app);  // cmd_paper.cpp: softinv paper (the main job)
+
 }  // namespace softinv::app

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   softinv::app::add_compliance_command(app);
   auto& mesh = softinv::app::add_mesh_command(app);
   softinv::app::add_mesh_generate_command(mesh);
+  softinv::app::add_run_command(app);
+  softinv::app::add_paper_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -184,8 +184,9 @@ nlohmann::json run_robot(Robot& robot, const RunOptions& options) {
   }
   nlohmann::json summary = summarize(robot, sim.backend_name(), stats);
   summary["qpcc_solver"] = options.solver;
-  summary["measures"] = robot.measures();
-  for (const auto& [key, value] : robot.measures().items()) summary[key] = value;
+  const nlohmann::json measures = robot.measures();
+  summary["measures"] = measures;
+  for (const auto& [key, value] : measures.items()) summary[key] = value;
   if (!error.empty()) {
     summary["nan_detected"] = true;
     summary["error"] = error;
