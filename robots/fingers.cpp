@@ -18,7 +18,12 @@ constexpr double kYoung = 600.0;           // kPa
 constexpr double kPoisson = 0.45;
 constexpr double kContactDistance = 1.0;   // mm: "contact when closer than 1"
 constexpr double kAlarmDistance = 6.0;     // mm
-constexpr double kEnergyWeight = 1e-3;     // ε, scaled by ‖Q‖∞ / ‖Waa‖∞
+// ε, unscaled. The published 1e-3 goes with the reference's scaling (by the whole actuator-and-contact block
+// of W); here: scaled by the actuator block (the fingertips' h²/m), the QPCC lets the first finger go and
+// bends the bar with the shear of the other two (forces at their limits, 1.8 mm mean error); 1e-3 unscaled
+// keeps all three but lets the bar sag 1.5 mm and barely bend (2.1 mm); 1e-6 again drops a finger (1.2 mm);
+// 1e-5 keeps the three-point grasp and bends the bar (0.67 mm).
+constexpr double kEnergyWeight = 1e-5;
 constexpr double kMinNormalForce = 20.0;   // mN (0.02 N)
 constexpr double kMaxTargetShift = 5.0;    // mm per step
 constexpr double kEffectorInset = 0.1;     // controlled points at 10 % of the length from each end
@@ -144,7 +149,7 @@ FingersRobot::FingersRobot(const RobotOptions& options, const FingersScenario& s
     scene_.effectors.push_back(std::move(effector));
   }
   scene_.control.energy_weight = kEnergyWeight;
-  scene_.control.scale_energy_weight = true;
+  scene_.control.scale_energy_weight = false;  // see kEnergyWeight
   scene_.control.min_total_normal_force = kMinNormalForce;
   scene_.dt = 0.01;
 }
@@ -180,17 +185,19 @@ void FingersRobot::observe(const StepRecord& record) {
 nlohmann::json FingersRobot::measures() const {
   const double n = steps_ > 0 ? static_cast<double>(steps_) : 1.0;
   const double mean_contacts = static_cast<double>(contacts_sum_) / n;
-  return {{"bar_dropped", max_drift_ > scenario_.drop_band},
-          {"max_drift", max_drift_},
-          {"tracking_error_mean", error_count_ > 0 ? error_sum_ / static_cast<double>(error_count_) : 0.0},
-          {"tracking_error_max", error_max_},
-          {"final_error", final_error_},
-          {"mean_contacts", mean_contacts},
-          {"mean_contact_variables", 3.0 * mean_contacts},
-          {"max_contacts", contacts_max_},
-          {"mean_sticking", static_cast<double>(sticking_sum_) / n},
-          {"unsolved_steps", unsolved_steps_},
-          {"max_fingertip_force", max_force_}};
+  nlohmann::json m;
+  m["bar_dropped"] = max_drift_ > scenario_.drop_band;
+  m["max_drift"] = max_drift_;
+  m["tracking_error_mean"] = error_count_ > 0 ? error_sum_ / static_cast<double>(error_count_) : 0.0;
+  m["tracking_error_max"] = error_max_;
+  m["final_error"] = final_error_;
+  m["mean_contacts"] = mean_contacts;
+  m["mean_contact_variables"] = 3.0 * mean_contacts;
+  m["max_contacts"] = contacts_max_;
+  m["mean_sticking"] = static_cast<double>(sticking_sum_) / n;
+  m["unsolved_steps"] = unsolved_steps_;
+  m["max_fingertip_force"] = max_force_;
+  return m;
 }
 
 std::unique_ptr<Robot> make_fingers_robot(const RobotOptions& options) {

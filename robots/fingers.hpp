@@ -11,6 +11,12 @@
 /// three quarters of the length), one on the opposite face at mid-length. Three controlled points on the
 /// bar's axis (near both ends and at the middle) get targets that bend the bar into an arc across those
 /// faces and straighten it back.
+///
+/// Published settings kept: E = 600 kPa, ν = 0.45, mass 0.1 kg, dt = 0.01 s, contact distance 1 mm, alarm
+/// 6 mm, Σ λn ≥ 20 mN, sticking contacts (the QPCC has no friction cone, so the published friction
+/// coefficient 3 plays no part). Changed: the energy weight, 1e-5 unscaled instead of 1e-3 scaled (see
+/// fingers.cpp: with ours the published value drops a finger or stops the bend). Known gap: one contact per
+/// fingertip (9 contact variables), where the paper averages 12.
 
 #include <vector>
 
@@ -26,7 +32,7 @@ namespace softinv::robots {
 TetMesh bar_mesh(const RobotOptions& options);
 
 /// The published bar body: corotational, E = 600 kPa, ν = 0.45 (set at construction), uniform total mass
-/// 0.1 kg, gravity (9810, 0, 0) mm/s², no Rayleigh damping given (none set).
+/// 0.1 kg, gravity (9810, 0, 0) mm/s², no Rayleigh damping (the published scene gives none).
 BodySettings bar_body_settings();
 
 /// The fingers robot's default scenario, times in steps of dt = 0.01 s.
@@ -36,11 +42,11 @@ struct FingersScenario {
   int hold_steps = 20;           ///< targets held on the arc
   int straighten_steps = 60;     ///< the targets move back to the straight bar
   int final_steps = 20;          ///< targets held at the end
-  double end_shift = 6.0;        ///< the end points' target shift toward the single finger's side... mm
-  double middle_shift = 3.0;     ///< ...and the middle point's, away from it, mm
+  double end_shift = 4.0;        ///< the end points' target shift along +bend_normal() on the arc, mm
+  double middle_shift = 2.0;     ///< the middle point's along −bend_normal(), mm
   double sphere_radius = 5.0;    ///< fingertip radius, mm
   double fingertip_mass = 0.01;  ///< kg
-  double max_force = 5000.0;     ///< |fingertip force| per axis, mN
+  double max_force = 20000.0;    ///< |fingertip force| per axis, mN
   double travel = 20.0;          ///< each fingertip coordinate stays within ± this of its start, mm
   double max_step = 0.5;         ///< change of a fingertip coordinate per step, mm
   double drop_band = 10.0;       ///< the bar is dropped once its barycentre leaves this band along gravity, mm
@@ -59,6 +65,8 @@ struct FingersScenario {
 /// the count of steps whose QPCC was not solved and the largest fingertip force, mN.
 class FingersRobot final : public Robot {
  public:
+  /// @param[in] options   size and mesh (RobotOptions::slope_deg is unused)
+  /// @param[in] scenario  the target trajectory, fingertip and actuator settings
   explicit FingersRobot(const RobotOptions& options, const FingersScenario& scenario = {});
 
   [[nodiscard]] std::string name() const override { return "fingers"; }

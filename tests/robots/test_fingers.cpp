@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include "core/compliance_backend.hpp"
 #include "core/errors.hpp"
@@ -28,10 +29,16 @@ nlohmann::json run(Robot& robot, int steps) {
   qpcc::PivotingSolver solver;
   Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
   const bool trace = std::getenv("SOFTINV_FINGERS_TRACE") != nullptr;
+  PhaseTimes sum;
   for (int k = 1; k <= steps; ++k) {
     robot.update_targets(k, k * s.dt);
     const StepRecord r = sim.step();
     robot.observe(r);
+    for (auto [total, t] : {std::pair{&sum.assembly, r.ms.assembly}, {&sum.factorization, r.ms.factorization},
+                            {&sum.free_motion, r.ms.free_motion}, {&sum.collision, r.ms.collision},
+                            {&sum.rows, r.ms.rows}, {&sum.compliance, r.ms.compliance}, {&sum.qpcc, r.ms.qpcc},
+                            {&sum.correction, r.ms.correction}, {&sum.step, r.ms.step}})
+      *total += t;
     if (trace) {
       std::cout << "step " << k << " contacts " << r.contacts << " sticking " << r.sticking << " status "
                 << static_cast<int>(r.status) << " sum_n " << r.normal_force_sum << " act "
@@ -39,6 +46,13 @@ nlohmann::json run(Robot& robot, int steps) {
                 << " err1 " << (r.effector_positions[1] - r.effector_targets[1]).transpose() << " ms " << r.ms.step
                 << "\n";
     }
+  }
+  if (trace) {
+    std::cout << "mean ms: assembly " << sum.assembly / steps << " factorization " << sum.factorization / steps
+              << " free_motion " << sum.free_motion / steps << " collision " << sum.collision / steps << " rows "
+              << sum.rows / steps << " compliance " << sum.compliance / steps << " qpcc " << sum.qpcc / steps
+              << " correction " << sum.correction / steps << " step " << sum.step / steps << "\n"
+              << robot.measures().dump() << "\n";
   }
   EXPECT_TRUE(s.deformables.front()->x.allFinite());
   for (const auto& tip : s.rigid_points) EXPECT_TRUE(tip.x.allFinite());
@@ -57,11 +71,95 @@ TEST(FingersRobot, DofsMatchTableII) {
 }
 
 
+TEST(FingersRobot, StartsTouchingWithOneFingerOppositeThePair) {
+  const auto robot = make_fingers_robot({});
+  const auto& fingers = dynamic_cast<const FingersRobot&>(*robot);
+  const Scene& s = robot->scene();
+  const Eigen::VectorXd& x = s.deformables.front()->x;
+  const Vec3& n = fingers.bend_normal();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (Index i = 0; i < x.size() / 3; ++i) {
+    lo = std::min(lo, n.dot(x.segment<3>(3 * i)));
+    hi = std::max(hi, n.dot(x.segment<3>(3 * i)));
+  }
+  // Each sphere's surface lies the contact distance off its face (gap 0), up to round-off at 100 mm.
+  constexpr double kRoundOff = 1e-9;  // mm
+  const double offset = s.sphere_contacts.front().sphere.radius + s.proximity.contact_distance;
+  EXPECT_NEAR(n.dot(s.rigid_points[0].x.head<3>()), lo - offset, kRoundOff);
+  EXPECT_NEAR(n.dot(s.rigid_points[1].x.head<3>()), lo - offset, kRoundOff);
+  EXPECT_NEAR(n.dot(s.rigid_points[2].x.head<3>()), hi + offset, kRoundOff);
+  // Gravity along +x, the bar's length; nothing is fixed.
+  EXPECT_EQ(bar_body_settings().gravity, Vec3(9810.0, 0.0, 0.0));
+}
+
+TEST(FingersRobot, ScenarioBendsAndStraightens) {
+  const FingersScenario sc;
+  EXPECT_DOUBLE_EQ(sc.bend_at(sc.settle_steps), 0.0);
+  EXPECT_DOUBLE_EQ(sc.bend_at(sc.settle_steps + sc.bend_steps), 1.0);
+  EXPECT_DOUBLE_EQ(sc.bend_at(sc.total_steps()), 0.0);
+}
+
+TEST(FingersRobot, RejectsBadOptions) {
+  RobotOptions zero_size;
+  zero_size.size = 0.0;
+  EXPECT_THROW(make_fingers_robot(zero_size), InvalidArgument);
+  RobotOptions missing;
+  missing.mesh = "/nonexistent/bar.vtk";
+  EXPECT_THROW(make_fingers_robot(missing), Error);
+}
+
+/// Mean ‖p − t‖ over the scenario's steps and points if the bar were held rigidly straight at rest: the
+/// error the controller must beat by bending it, mm.
+double held_straight_error(const FingersScenario& sc) {
+  double sum = 0.0;
+  for (int k = 1; k <= sc.total_steps(); ++k) sum += sc.bend_at(k) * (2.0 * sc.end_shift + sc.middle_shift) / 3.0;
+  return sum / sc.total_steps();
+}
+
+// The default scenario (180 steps, ~11 s in Release): the bar, with no fixed node, stays in the grasp (its
+// barycentre moves < drop_band along gravity: a lost grasp falls h²g ≈ 1 mm in the first step alone and
+// ~160 mm in 180 steps), the three controlled points follow the arc with at most half the error of a bar
+// held straight (1.48 mm), every QPCC is solved, and each fingertip gives its one contact.
 TEST(FingersRobot, DefaultScenarioHoldsAndBendsTheBar) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsHoldTheBar covers the loop";
+#endif
   const auto robot = make_fingers_robot({});
   const nlohmann::json m = run(*robot, robot->default_steps());
-  std::cout << m.dump() << "\n";
   EXPECT_FALSE(m["bar_dropped"].get<bool>()) << m.dump();
+  EXPECT_LE(m["tracking_error_mean"].get<double>(), 0.5 * held_straight_error(FingersScenario{})) << m.dump();
+  EXPECT_EQ(m["unsolved_steps"].get<int>(), 0) << m.dump();
+  // Known gap: the paper averages 4 contacts (12 variables) with three fingertips; our sphere detector keeps
+  // one contact per local minimum of the distance, so a fingertip on a convex bar gives exactly one (9
+  // variables, 25 % below Table II). Asserted as it is, so that a change is seen.
+  EXPECT_DOUBLE_EQ(m["mean_contact_variables"].get<double>(), 9.0) << m.dump();
+  EXPECT_GE(m["mean_sticking"].get<double>(), 2.0) << m.dump();
+}
+
+// The first 40 steps (settling, then a third of the bend): the grasp holds the bar against gravity.
+TEST(FingersRobot, FirstStepsHoldTheBar) {
+  const auto robot = make_fingers_robot({});
+  const nlohmann::json m = run(*robot, 40);
+  constexpr double kHeld = 1.0;  // mm along gravity: the free fall of one step is h²g = 0.98 mm
+  EXPECT_LE(m["max_drift"].get<double>(), kHeld) << m.dump();
+  EXPECT_EQ(m["unsolved_steps"].get<int>(), 0) << m.dump();
+  EXPECT_GE(m["mean_contacts"].get<double>(), 3.0) << m.dump();
+}
+
+// The published bar.vtk (a 35 × 35 section turned by 45° about x): the same grasp holds it.
+TEST(FingersRobot, ReferenceMeshHoldsTheBar) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "full scenario skipped under AddressSanitizer";
+#endif
+  const std::filesystem::path bar = std::filesystem::path(SOFTINV_SHARED_DIR) / "meshes" / "bar.vtk";
+  if (!std::filesystem::exists(bar)) GTEST_SKIP() << "reference mesh not found: " << bar;
+  RobotOptions options;
+  options.mesh = bar.string();
+  const auto robot = make_fingers_robot(options);
+  EXPECT_EQ(robot->scene().num_dofs(), 1335 + 9);
+  const nlohmann::json m = run(*robot, robot->default_steps());
+  EXPECT_FALSE(m["bar_dropped"].get<bool>()) << m.dump();
+  EXPECT_EQ(m["unsolved_steps"].get<int>(), 0) << m.dump();
 }
 
 }  // namespace
