@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -148,8 +149,11 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
     if (trunk.V(i, 2) >= z_open) trunk_nodes.push_back(i);
   }
   scene_.mesh_contacts.push_back({1, surface_nodes(cup.surface), 0});
-  scene_.mesh_contacts.push_back({0, std::move(trunk_nodes), 1});
+  if (scenario.trunk_nodes_against_cup) scene_.mesh_contacts.push_back({0, std::move(trunk_nodes), 1});
   scene_.proximity = {scenario.alarm_distance, scenario.contact_distance};
+  // StepStart, as SOFA: pairs within the alarm distance at the step's start, not those the free fall (h² g ≈ 1 mm a step)
+  // brings together, so that a small alarm distance keeps the resting contacts without adding new ones.
+  if (scenario.detect_at_step_start) scene_.contact_detection = ContactDetection::StepStart;
   scene_.deformables.push_back(std::move(trunk_body));
   scene_.deformables.push_back(std::move(cup_body));
   scene_.control.energy_weight = scenario.energy_weight;

@@ -49,8 +49,10 @@ struct TrunkCupScenario {
   int final_steps = 30;        ///< held at 0
   double tilt_deg = 10.0;      ///< largest pitch of the cup, degrees (+: the cup's bottom goes up)
   double tip_clearance = 1.0;  ///< mm between the trunk's tip and the cup's inner bottom face
-  double alarm_distance = 1.0;     ///< proximity alarm, mm
+  double alarm_distance = 0.6;     ///< proximity alarm, mm (1: 37 contacts, 0.6: 28, the paper's 27; below, contacts flicker)
   double contact_distance = 0.0;   ///< mm
+  bool trunk_nodes_against_cup = false;  ///< also the trunk's distal surface nodes against the cup's triangles
+  bool detect_at_step_start = false;    ///< ContactDetection::StepStart (else FreePositions)
   double min_normal_force = 100.0; ///< Σ λn ≥ this, mN (the cup weighs 98 mN)
   double energy_weight = 1e-3;     ///< ε, scaled by ‖Q‖∞ / ‖Waa‖∞ (the published 0.1 assumes SOFA's scaling by the whole W: here it lets the trunk sag)
   double drop_band = 10.0;         ///< mm: the cup is dropped once its barycentre is this far below its target

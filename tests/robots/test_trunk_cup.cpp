@@ -1,0 +1,111 @@
+// The trunk-cup robot (paper, Fig. 8 and 10, Tables I and II) and the contact-free trunk tutorial.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/compliance_backend.hpp"
+#include "core/errors.hpp"
+#include "robots/robot_catalog.hpp"
+#include "robots/trunk_cup.hpp"
+#include "solvers/pivoting.hpp"
+
+namespace softinv::robots {
+namespace {
+
+// Table II of the paper: the trunk and the cup have 2127 + 3765 DoFs and 81 contact variables (27 contacts) on
+// average; ours must be within 15 % of both at size 1.
+constexpr double kPaperDofs = 2127.0 + 3765.0;
+constexpr double kPaperContactVariables = 81.0;
+constexpr double kTableTolerance = 0.15;
+// The cup's barycentre must stay within 10 mm of its target on average: less than half the cup's inner radius
+// (22 mm), so a cup that slides along the trunk or swings off it fails; a cup that falls goes 100 mm and more
+// away within a few steps (measured while developing). It is not the paper's accuracy (1.34 mm, Table I): we
+// measure 6.6 mm, the trunk sagging under the cup by about 4 mm below the target that the ε-regularised QP
+// does not fully correct.
+constexpr double kComErrorBar = 10.0;  // mm
+
+/// Runs `steps` steps on the cpu backend and the pivoting QPCC (Simulation::step throws on a NaN).
+nlohmann::json run(Robot& robot, int steps) {
+  Scene& s = robot.scene();
+  qpcc::PivotingSolver solver;
+  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
+  for (int k = 1; k <= steps; ++k) {
+    robot.update_targets(k, k * s.dt);
+    robot.observe(sim.step());
+  }
+  for (const auto& body : s.deformables) EXPECT_TRUE(body->x.allFinite());
+  return robot.measures();
+}
+
+TEST(TrunkCupRobot, DofsMatchTableII) {
+  const auto robot = make_trunk_cup_robot({});
+  EXPECT_NEAR(static_cast<double>(robot->scene().num_dofs()), kPaperDofs, kTableTolerance * kPaperDofs);
+  EXPECT_EQ(robot->scene().actuators.size(), 8U);
+  EXPECT_EQ(robot->scene().effectors.size(), 4U);
+  EXPECT_EQ(robot->name(), "trunk-cup");
+}
+
+TEST(TrunkCupRobot, CupHangsOnTheTrunkAtRest) {
+  // The cup's inner wall rests on the trunk: the trunk's tip is inside the cup, below the cup's top line, and
+  // the cup's barycentre is below the trunk's axis (a stable hang).
+  const auto robot = make_trunk_cup_robot({});
+  const Scene& s = robot->scene();
+  const auto& cup = dynamic_cast<const TrunkCupRobot&>(*robot);
+  const Eigen::VectorXd& xc = s.deformables[1]->x;
+  const auto cup_v = xc.reshaped(3, xc.size() / 3);
+  const double tip = s.deformables[0]->mesh().V.col(2).maxCoeff();
+  EXPECT_LT(tip, cup_v.row(2).maxCoeff());
+  EXPECT_GT(tip, cup_v.row(2).minCoeff());
+  EXPECT_LT(cup.cup_barycentre().y(), 0.0);
+  // Bottom toward +z: the opening faces the base. The axis is a difference of barycentres of the bottom's and
+  // the rim's nodes, which an unstructured mesh does not place symmetrically: within 1° (measured 0.44°).
+  constexpr double kAxisToleranceDeg = 1.0;
+  EXPECT_GT(cup.cup_axis().z(), std::cos(kAxisToleranceDeg * std::numbers::pi / 180.0));
+}
+
+TEST(TrunkCupRobot, HoldsTheCupWhileSettling) {
+  // Reduced variant (the sanitizer build runs it): the settle phase only, targets at the rest pose.
+  TrunkCupScenario scenario;
+  const int steps = scenario.settle_steps;
+  TrunkCupRobot robot({}, scenario);
+  const nlohmann::json m = run(robot, steps);
+  EXPECT_FALSE(m["cup_dropped"].get<bool>());
+  EXPECT_GT(m["mean_contacts"].get<double>(), 0.0);
+  EXPECT_LT(m["com_error_mean"].get<double>(), kComErrorBar);
+}
+
+TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
+  const auto robot = make_trunk_cup_robot({});
+  const nlohmann::json m = run(*robot, robot->default_steps());
+  RecordProperty("measures", m.dump());
+  EXPECT_FALSE(m["cup_dropped"].get<bool>());
+  EXPECT_NEAR(m["mean_contact_variables"].get<double>(), kPaperContactVariables,
+              kTableTolerance * kPaperContactVariables);
+  EXPECT_LT(m["com_error_mean"].get<double>(), kComErrorBar);
+  // The cup's axis stays within the largest target tilt of the target's axis on average (it re-orients with
+  // the target rather than hanging as it likes).
+  EXPECT_LT(m["orientation_error_mean_deg"].get<double>(), TrunkCupScenario{}.tilt_deg);
+}
+
+TEST(TrunkRobot, TipFollowsTheCircle) {
+  // The circle (radius 20 mm about the axis) is reachable: the 8 cables bend the trunk sideways by far more.
+  // Bar: 1 mm in the x–y plane, 5 % of the radius; measured 0.18 mm mean, 0.25 mm max.
+  constexpr double kTipTolerance = 1.0;  // mm
+  const auto robot = make_trunk_robot({});
+  EXPECT_EQ(robot->scene().num_dofs(), 3 * robot->scene().deformables.front()->mesh().num_nodes());
+  const nlohmann::json m = run(*robot, robot->default_steps());
+  RecordProperty("measures", m.dump());
+  EXPECT_LT(m["circle_max_error"].get<double>(), kTipTolerance);
+  EXPECT_LT(m["final_error"].get<double>(), kTipTolerance);
+}
+
+TEST(TrunkRobot, RejectsABadSize) {
+  RobotOptions o;
+  o.size = -1.0;
+  EXPECT_THROW(make_trunk_robot(o), InvalidArgument);
+  EXPECT_THROW(make_trunk_cup_robot(o), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace softinv::robots
