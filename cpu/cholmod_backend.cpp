@@ -4,9 +4,13 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <mutex>
 #include <vector>
 
 #include <cholmod.h>
+
+extern "C" void openblas_set_num_threads(int num_threads);  // OpenBLAS's own API (cblas.h)
 
 #include "core/errors.hpp"
 #include "cpu/backend_checks.hpp"
@@ -228,9 +232,21 @@ void CholmodBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
   timings_.compliance_ms = clock.ms();
 }
 
+/// OpenBLAS runs CHOLMOD's supernodal kernels. Its threads only pay off on supernodes far larger than a
+/// soft robot's (hundreds of columns); on shared cores they made the factorisation 2-100x slower. Unless
+/// the user sets OPENBLAS_NUM_THREADS, the backend runs BLAS on one thread (and parallelises itself with
+/// OpenMP across blocks of rows and across bodies).
+void single_threaded_blas_unless_asked() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) openblas_set_num_threads(1);
+  });
+}
+
 }  // namespace
 
 std::unique_ptr<ComplianceBackend> make_cholmod_backend(const CholmodOptions& options) {
+  single_threaded_blas_unless_asked();
   return std::make_unique<CholmodBackend>(options);
 }
 
