@@ -22,7 +22,7 @@ namespace softinv::robots {
 struct SphericalScenario {
   int settle_steps = 20;        ///< targets held at rest while the body settles on the ground
   int roll_steps = 150;         ///< the targets roll toward the goal over these steps
-  int hold_steps = 50;          ///< targets held at the goal
+  int hold_steps = 80;          ///< targets held at the goal (the fall onto the next face ends slowly)
   /// mm along d from the rest barycentre; ≤ 0: one roll over the first edge, to the next face (the distance
   /// between the two faces' centroids, twice the face inradius: 24.3 mm at R = 40)
   double goal_distance = 0.0;

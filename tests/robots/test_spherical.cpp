@@ -127,7 +127,7 @@ TEST(SphericalRobot, FirstStepsLeanTowardTheGoal) {
   EXPECT_EQ(m["unsolved_steps"].get<int>(), 0) << m.dump();
 }
 
-// The default scenario (220 steps, ~15 s in Release on a shared core; skipped under the sanitizers, where
+// The default scenario (250 steps, ~20 s in Release on a shared core; skipped under the sanitizers, where
 // FirstStepsLeanTowardTheGoal covers the loop): one roll over the first edge to the neighbouring face.
 // Leaning by deformation alone cannot bring the barycentre past the edge, half the goal distance ahead
 // (12.1 mm): rolled_distance ≥ 0.75 of the goal means the body has tipped onto the next face. At the end it
