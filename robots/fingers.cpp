@@ -19,11 +19,13 @@ constexpr double kPoisson = 0.45;
 constexpr double kContactDistance = 1.0;   // mm: "contact when closer than 1"
 constexpr double kAlarmDistance = 6.0;     // mm
 // ε, unscaled. The published 1e-3 goes with the reference's scaling (by the whole actuator-and-contact block
-// of W); here: scaled by the actuator block (the fingertips' h²/m), the QPCC lets the first finger go and
-// bends the bar with the shear of the other two (forces at their limits, 1.8 mm mean error); 1e-3 unscaled
-// keeps all three but lets the bar sag 1.5 mm and barely bend (2.1 mm); 1e-6 again drops a finger (1.2 mm);
-// 1e-5 keeps the three-point grasp and bends the bar (0.67 mm).
-constexpr double kEnergyWeight = 1e-5;
+// of W). Measured on the default scenario (generated bar; controlled points then on the axis): scaled by
+// our actuator block (the fingertips' h²/m), the QPCC lets the first finger go and bends the bar with the
+// shear of the other two (forces at their limits, 1.8 mm mean error); 1e-3 unscaled keeps all three but the
+// bar sags 1.5 mm and barely bends (2.1 mm); 1e-6 dropped a finger there (1.2 mm). With the points on the
+// surface: 1e-5 0.87 mm, 3e-6 0.60 mm, 1e-6 0.53 mm, all three fingers sticking; 3e-6 keeps a margin from
+// the finger-dropping local optimum.
+constexpr double kEnergyWeight = 3e-6;
 constexpr double kMinNormalForce = 20.0;   // mN (0.02 N)
 constexpr double kMaxTargetShift = 5.0;    // mm per step
 constexpr double kEffectorInset = 0.1;     // controlled points at 10 % of the length from each end
@@ -135,13 +137,17 @@ FingersRobot::FingersRobot(const RobotOptions& options, const FingersScenario& s
   }
   scene_.proximity = {kAlarmDistance, kContactDistance};
 
-  // Controlled points on the axis: near both ends (they rise toward +normal as the bar bends round the
-  // single finger) and at the middle (it moves away from it).
+  // Controlled points on the surface (as the paper's), on the long face no finger touches, in the bar's
+  // mid-plane: near both ends (they rise toward +normal as the bar bends round the single finger) and at the
+  // middle (it moves away from it).
+  const Vec3 side = Vec3::UnitX().cross(normal_).normalized();
+  const double side_face = (mesh.V * side).maxCoeff();
   const std::vector<double> xs = {x_min + kEffectorInset * length, x_min + 0.5 * length,
                                   x_max - kEffectorInset * length};
   shifts_ = {scenario.end_shift, -scenario.middle_shift, scenario.end_shift};
   for (const double x : xs) {
-    const Vec3 p(x, centre.y(), centre.z());
+    const Vec3 on_axis(x, centre.y(), centre.z());
+    const Vec3 p = on_axis + (side_face - side.dot(on_axis)) * side;
     PositionEffector effector = PositionEffector::at_point(embed_point(mesh, p, 0, "fingers: controlled point"));
     effector.set_max_target_shift(kMaxTargetShift);
     effector.set_target(p);

@@ -9,12 +9,12 @@
 /// generated box of the same size); gravity 9810 mm/s² along +x, as the published scene. The fingertips
 /// pinch the bar across its section in a three-point-bending layout: two on one long face (at a quarter and
 /// three quarters of the length), one on the opposite face at mid-length. Three controlled points on the
-/// bar's axis (near both ends and at the middle) get targets that bend the bar into an arc across those
-/// faces and straighten it back.
+/// surface (a long face no finger touches; near both ends and at the middle) get targets that bend the bar
+/// into an arc across those faces and straighten it back.
 ///
 /// Published settings kept: E = 600 kPa, ν = 0.45, mass 0.1 kg, dt = 0.01 s, contact distance 1 mm, alarm
 /// 6 mm, Σ λn ≥ 20 mN, sticking contacts (the QPCC has no friction cone, so the published friction
-/// coefficient 3 plays no part). Changed: the energy weight, 1e-5 unscaled instead of 1e-3 scaled (see
+/// coefficient 3 plays no part). Changed: the energy weight, 3e-6 unscaled instead of 1e-3 scaled (see
 /// fingers.cpp: with ours the published value drops a finger or stops the bend). Known gap: one contact per
 /// fingertip (9 contact variables), where the paper averages 12.
 

@@ -133,7 +133,10 @@ TEST(FingersRobot, DefaultScenarioHoldsAndBendsTheBar) {
   // one contact per local minimum of the distance, so a fingertip on a convex bar gives exactly one (9
   // variables, 25 % below Table II). Asserted as it is, so that a change is seen.
   EXPECT_DOUBLE_EQ(m["mean_contact_variables"].get<double>(), 9.0) << m.dump();
-  EXPECT_GE(m["mean_sticking"].get<double>(), 2.0) << m.dump();
+  // All three fingers hold (3 sticking contacts nearly every step), not the two-finger local optimum that
+  // pinches with two and bends by their shear (2.0 sticking on average, 1.8 mm error).
+  constexpr double kThreeFingerGrasp = 2.5;
+  EXPECT_GE(m["mean_sticking"].get<double>(), kThreeFingerGrasp) << m.dump();
 }
 
 // The first 40 steps (settling, then a third of the bend): the grasp holds the bar against gravity.
