@@ -10,6 +10,15 @@
 /// face lies flat under it; the ground's normal is +z and gravity 9810 mm/s² points along −z. The rolling
 /// direction d (horizontal) goes from a vertex of that face through its centroid, perpendicular to the
 /// opposite edge: the first roll is over that edge, at the face's inradius (0.19 R) ahead of the centroid.
+///
+/// What rolls it (measured on the default scenario, see the report): neither actuator alone. With the
+/// pressure held at 0, softening the front cells to E0/10 only lets the body sag under its weight (≈ 1 kPa
+/// of stress on the bottom face): the barycentre advances 2.3 mm, short of the edge 12.1 mm ahead. With the
+/// moduli fixed, the QP leaves the pressure at 0 (a uniform body inflates symmetrically and its barycentre
+/// does not move forward). Together, the cavity pressure (up to 20 kPa, far above the weight's stress)
+/// swells the softened cells more than the stiffened ones, which tips the body over the edge. The tipping
+/// is a fall: too small an ε (1e-3) or too large a target clamp (5 mm) lets the QP drive both actuators
+/// bang-bang and the body jumps off the ground; ε = 0.1 and a 2 mm clamp roll it quasi-statically.
 
 #include <vector>
 
