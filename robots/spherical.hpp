@@ -17,8 +17,9 @@
 /// moduli fixed, the QP leaves the pressure at 0 (a uniform body inflates symmetrically and its barycentre
 /// does not move forward). Together, the cavity pressure (up to 20 kPa, far above the weight's stress)
 /// swells the softened cells more than the stiffened ones, which tips the body over the edge. The tipping
-/// is a fall: too small an ε (1e-3) or too large a target clamp (5 mm) lets the QP drive both actuators
-/// bang-bang and the body jumps off the ground; ε = 0.1 and a 2 mm clamp roll it quasi-statically.
+/// is a fall and the outcome is sensitive: with E0 = 200 kPa, ε = 1e-3 and a 5 mm clamp, or ε = 0.3 or 1
+/// and a 2 mm clamp, the QP switched both actuators bang-bang and the body leapt off the ground and rolled
+/// away; with E0 = 100 kPa and a 2 mm clamp, ε = 0.03 … 0.3 rolls it onto the next face (0.03 slowly).
 
 #include <vector>
 
