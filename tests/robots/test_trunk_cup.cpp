@@ -75,7 +75,11 @@ TEST(TrunkCupRobot, HoldsTheCupWhileSettling) {
   EXPECT_LT(m["com_error_mean"].get<double>(), kComErrorBar);
 }
 
+// ~15 s in Release; under the sanitizers (~10× slower) the settle-only variant above runs instead.
 TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "full scenario skipped under AddressSanitizer; HoldsTheCupWhileSettling covers the loop";
+#endif
   const auto robot = make_trunk_cup_robot({});
   const nlohmann::json m = run(*robot, robot->default_steps());
   RecordProperty("measures", m.dump());
@@ -88,7 +92,21 @@ TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
   EXPECT_LT(m["orientation_error_mean_deg"].get<double>(), TrunkCupScenario{}.tilt_deg);
 }
 
+TEST(TrunkRobot, TipReachesTheCircle) {
+  // Reduced variant (the sanitizer build runs it): the 60 steps that take the tip's target 20 mm sideways.
+  // The tip is then within kTipTolerance of it (same bar as below).
+  constexpr double kTipTolerance = 1.0;  // mm
+  constexpr int kReachSteps = 60;
+  const auto robot = make_trunk_robot({});
+  const nlohmann::json m = run(*robot, kReachSteps);
+  EXPECT_LT(m["final_error"].get<double>(), kTipTolerance);
+}
+
+// ~4 s in Release: skipped under the sanitizers (TipReachesTheCircle covers the loop).
 TEST(TrunkRobot, TipFollowsTheCircle) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "full scenario skipped under AddressSanitizer; TipReachesTheCircle covers the loop";
+#endif
   // The circle (radius 20 mm about the axis) is reachable: the 8 cables bend the trunk sideways by far more.
   // Bar: 1 mm in the x–y plane, 5 % of the radius; measured 0.18 mm mean, 0.25 mm max.
   constexpr double kTipTolerance = 1.0;  // mm
