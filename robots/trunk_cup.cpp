@@ -141,8 +141,9 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
     e.set_target(rest_targets_.back());
     scene_.effectors.push_back(std::move(e));
   }
-  // Both directions: the cup's surface nodes against the trunk's triangles and the trunk's distal surface
-  // nodes (those that can reach the cup) against the cup's triangles.
+  // The cup's surface nodes against the trunk's triangles; optionally (trunk_nodes_against_cup) also the trunk's
+  // distal surface nodes (those that can reach the cup) against the cup's triangles: measured 60 contacts at
+  // alarm 1 mm both ways against 37 one way, the paper's mean being 27.
   std::vector<Index> trunk_nodes;
   const double z_open = cup.V.col(2).minCoeff() - scenario.alarm_distance;
   for (const Index i : surface_nodes(trunk.surface)) {
