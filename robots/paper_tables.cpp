@@ -45,7 +45,8 @@ RobotOptions options_for(RobotKind kind, const std::string& meshes_dir) {
   RobotOptions o;
   if (meshes_dir.empty()) return o;
   if (kind == RobotKind::Circular) o.mesh = (fs::path(meshes_dir) / "wheel.vtk").string();
-  if (kind == RobotKind::TrunkCup) o.mesh = (fs::path(meshes_dir) / "trunk.vtk").string();
+  // trunk-cup keeps its generated trunk: the cup's placement is fitted to it, and on the shared trunk.vtk
+  // (whose distal surface differs) the cup is not held (robots/trunk_cup.hpp).
   if (kind == RobotKind::Fingers) o.mesh = (fs::path(meshes_dir) / "bar.vtk").string();
   return o;
 }

@@ -23,5 +23,5 @@ timeout 150 "$dir/bench_gpu_compliance" --benchmark_filter="${BENCH_FILTER:--Box
   --benchmark_out="$out/bench_gpu.json" --benchmark_out_format=json 2>&1 | tail -30
 "$dir/softinv" backends 2>&1 | tee "$out/backends.txt"
 timeout "${PAPER_TIMEOUT:-200}" "$dir/softinv" paper --backend cpu --backend gpu-sparse --backend gpu-dense \
-  --out /tmp/softinv/paper 2>&1 | tee "$out/paper.log" | tail -40
+  --steps "${PAPER_STEPS:-100}" --out /tmp/softinv/paper 2>&1 | tee "$out/paper.log" | tail -40
 cp /tmp/softinv/paper/table2.md /tmp/softinv/paper/table2.json /tmp/softinv/paper/table1.md "$out/" 2>/dev/null
