@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <cmath>
 
 namespace softinv {
@@ -54,6 +55,20 @@ Mat3 polar_rotation(const Mat3& F, Eigen::Quaterniond& q, int max_iterations) {
     const Vec3 w = llt.solve(rhs);
     if (!(w.norm() < 0.5)) break;  // only near the solution (inverted elements keep Müller's estimate)
     q = q * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? Vec3(w / w.norm()) : Vec3::UnitX()));
+    q.normalize();
+  }
+  // The polar rotation is the only stationary point of tr(Rᵀ F) where tr S · I − S is positive definite
+  // (for det F > 0). A warm start far from it (a large rotation within one step) can end on another one:
+  // then (or when the iteration has not converged) take it from the SVD, F = U Σ Vᵀ, R = U Vᵀ (U's last
+  // column flipped if det(U Vᵀ) < 0: the rotation closest to an inverted F).
+  const Mat3 S = q.toRotationMatrix().transpose() * A;
+  const bool stationary = (S - S.transpose()).norm() <= 1e-12 * S.norm();
+  const bool maximum = Eigen::LLT<Mat3>(S.trace() * Mat3::Identity() - S).info() == Eigen::Success;
+  if (!(stationary && maximum)) {
+    const Eigen::JacobiSVD<Mat3> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3 U = svd.matrixU();
+    if ((U * svd.matrixV().transpose()).determinant() < 0.0) U.col(2) = -U.col(2);
+    q = Eigen::Quaterniond(Mat3(U * svd.matrixV().transpose()));
     q.normalize();
   }
   return q.toRotationMatrix();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <random>
 
 #include "core/tet_element.hpp"
@@ -35,12 +36,24 @@ Mat3 random_rotation(std::mt19937& rng) {
   return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
 }
 
+/// A random large rotation of a random homogeneous strain (entries of F − I up to `amplitude`) plus a
+/// small nodal perturbation, kept un-inverted (det F ≥ 0.2): at an inversion the polar rotation jumps, so
+/// the energy is not differentiable there (inverted elements are tested separately below). The strain,
+/// not the displacement, is bounded, so a sliver is as strained as a well-shaped tet.
 std::array<Vec3, 4> deform(const std::array<Vec3, 4>& X, std::mt19937& rng, double amplitude) {
-  std::uniform_real_distribution<double> u(-amplitude, amplitude);
-  const Mat3 Q = random_rotation(rng);
-  std::array<Vec3, 4> x;
-  for (int i = 0; i < 4; ++i) x[i] = Q * X[i] + Vec3(u(rng), u(rng), u(rng)) + Vec3(3, -2, 1);
-  return x;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const TetRest rest = make_tet_rest(X);
+  for (;;) {
+    const Mat3 Q = random_rotation(rng);
+    Mat3 G;
+    for (int k = 0; k < 9; ++k) G(k / 3, k % 3) = 0.3 * amplitude * u(rng);
+    std::array<Vec3, 4> x;
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 noise(u(rng), u(rng), u(rng));
+      x[i] = Q * ((Mat3::Identity() + G) * X[i] + 0.01 * amplitude * std::cbrt(rest.volume) * noise) + Vec3(3, -2, 1);
+    }
+    if (deformation_gradient(rest, x).determinant() >= 0.2) return x;
+  }
 }
 
 double energy_at(const TetRest& rest, const std::array<Vec3, 4>& X, const std::array<Vec3, 4>& x, bool corotational) {
@@ -56,6 +69,19 @@ Vec12 force_at(const TetRest& rest, const std::array<Vec3, 4>& X, const std::arr
   Vec12 f;
   tet_force(rest, X, x, R, lame_from_young_poisson(kE, kNu), f);
   return f;
+}
+
+/// Smallest altitude of a tet: 3 V / (largest face area), mm.
+double smallest_altitude(const std::array<Vec3, 4>& X) {
+  double largest_face = 0.0;
+  for (int skip = 0; skip < 4; ++skip) {
+    std::array<Vec3, 3> f;
+    for (int i = 0, j = 0; i < 4; ++i) {
+      if (i != skip) f[static_cast<std::size_t>(j++)] = X[static_cast<std::size_t>(i)];
+    }
+    largest_face = std::max(largest_face, 0.5 * (f[1] - f[0]).cross(f[2] - f[0]).norm());
+  }
+  return 3.0 * make_tet_rest(X).volume / largest_face;
 }
 
 std::array<Vec3, 4> perturbed(std::array<Vec3, 4> x, int k, double h) {
@@ -78,12 +104,14 @@ TEST_P(TetDerivatives, ForceIsMinusEnergyGradient) {
     const auto x = deform(X, rng, 1.0);
     for (bool corot : {false, true}) {
       const Vec12 f = force_at(rest, X, x, corot);
-      const double h = 1e-5;  // central differences: O(h²) truncation, O(eps·E/h) round-off
+      // Central differences: truncation O(h² |f'''|) grows like (h / ℓ)² with ℓ the tet's smallest
+      // altitude (a sliver's is ~1e-2 mm), round-off like eps·E/h: h = 1e-4 ℓ keeps both below 1e-7 |f|.
+      const double h = 1e-4 * smallest_altitude(X);
       for (int k = 0; k < 12; ++k) {
         const double fd =
             -(energy_at(rest, X, perturbed(x, k, h), corot) - energy_at(rest, X, perturbed(x, k, -h), corot)) / (2 * h);
-        // relative to the force scale: truncation ~1e-8 relative, round-off ~1e-9 of |f|·(|x|/h)·eps.
-        EXPECT_NEAR(f[k], fd, 1e-6 * (f.norm() + 1e-12)) << GetParam().name << " trial " << trial << " dof " << k;
+        EXPECT_NEAR(f[k], fd, 1e-6 * (f.norm() + 1e-12)) << GetParam().name << " trial " << trial << " dof " << k
+                                                     << (corot ? " corotational" : " linear");
       }
     }
   }
