@@ -107,6 +107,35 @@ def fig_scaling(bench_files, out):
     return True
 
 
+def fig_scaling_runs(scaling_dir, out):
+    """Time per phase against DoFs from the summary.json of each run under scaling_dir (paper/scaling.sh)."""
+    series = {}
+    for d in sorted(os.listdir(scaling_dir)):
+        path = os.path.join(scaling_dir, d, "summary.json")
+        if not os.path.exists(path):
+            continue
+        s = json.load(open(path))
+        for phase in ("factorization", "compliance", "qpcc", "step"):
+            series.setdefault(phase, {}).setdefault(s["backend"], []).append((s["dofs"], s["phase_ms"][phase]))
+    if not series:
+        return False
+    fig, axes = plt.subplots(1, len(series), figsize=(4.2 * len(series), 4), sharey=True)
+    for ax, (phase, by_backend) in zip(np.atleast_1d(axes), series.items()):
+        for backend, pts in sorted(by_backend.items()):
+            pts = sorted(pts)
+            ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=backend)
+        ax.set_title(phase)
+        ax.set_xlabel("DoFs (trunk + cup)")
+        ax.grid(which="both", alpha=0.3)
+    np.atleast_1d(axes)[0].set_ylabel("ms per step")
+    np.atleast_1d(axes)[0].legend(fontsize=8)
+    fig.suptitle("trunk-cup at 1-32x the paper's DoFs: time per phase")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return True
+
+
 def read_vtu(path):
     root = ET.parse(path).getroot()
     piece = root.find(".//Piece")
@@ -167,6 +196,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--paper-out", default="paper-out")
     ap.add_argument("--bench", nargs="*", default=[])
+    ap.add_argument("--scaling-dir", default="", help="output of paper/scaling.sh")
     ap.add_argument("--runs", nargs="*", default=[], help="softinv run --out folders with VTU frames")
     ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
     args = ap.parse_args()
@@ -184,6 +214,8 @@ def main():
             break
     if args.bench and fig_scaling(args.bench, os.path.join(args.out, "fig_scaling.png")):
         made.append("fig_scaling.png")
+    if args.scaling_dir and fig_scaling_runs(args.scaling_dir, os.path.join(args.out, "fig_scaling_trunk_cup.png")):
+        made.append("fig_scaling_trunk_cup.png")
     for run in args.runs:
         frames = last_frames(run)
         if frames:
