@@ -138,7 +138,7 @@ TEST_P(TetDerivatives, ExactStiffnessIsMinusForceJacobian) {
 
 INSTANTIATE_TEST_SUITE_P(Shapes, TetDerivatives,
                          ::testing::Values(Shape{1.0, "well-shaped"}, Shape{0.05, "flat (sliver)"}),
-                         [](const auto& info) { return info.param.flatness == 1.0 ? "Well" : "Sliver"; });
+                         [](const auto& p) { return p.param.flatness == 1.0 ? "Well" : "Sliver"; });
 
 TEST(TetElement, RigidMotionOfDeformedTetKeepsEnergyAndRotatesForces) {
   std::mt19937 rng(3);
