@@ -59,16 +59,15 @@ Mat3 polar_rotation(const Mat3& F, Eigen::Quaterniond& q, int max_iterations) {
   }
   // The polar rotation is the only stationary point of tr(Rᵀ F) where tr S · I − S is positive definite
   // (for det F > 0). A warm start far from it (a large rotation within one step) can end on another one:
-  // then (or when the iteration has not converged) take it from the SVD, F = U Σ Vᵀ, R = U Vᵀ (U's last
-  // column flipped if det(U Vᵀ) < 0: the rotation closest to an inverted F).
+  // then (or when the iteration has not converged) take it from the SVD, F = U Σ Vᵀ, R = U Vᵀ. An
+  // inverted element (det F ≤ 0) keeps the warm-started estimate: its max-trace rotation is not unique,
+  // and continuity in time is what lets it recover.
   const Mat3 S = q.toRotationMatrix().transpose() * A;
   const bool stationary = (S - S.transpose()).norm() <= 1e-12 * S.norm();
   const bool maximum = Eigen::LLT<Mat3>(S.trace() * Mat3::Identity() - S).info() == Eigen::Success;
-  if (!(stationary && maximum)) {
+  if (!(stationary && maximum) && A.determinant() > 0.0) {
     const Eigen::JacobiSVD<Mat3> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Mat3 U = svd.matrixU();
-    if ((U * svd.matrixV().transpose()).determinant() < 0.0) U.col(2) = -U.col(2);
-    q = Eigen::Quaterniond(Mat3(U * svd.matrixV().transpose()));
+    q = Eigen::Quaterniond(Mat3(svd.matrixU() * svd.matrixV().transpose()));
     q.normalize();
   }
   return q.toRotationMatrix();
