@@ -189,8 +189,14 @@ TEST(GpuBackends, BadArgumentsThrowInvalidArgument) {
 }
 
 TEST(GpuBackends, DeviceQueriesAgree) {
-  EXPECT_TRUE(gpu::compiled());
   std::string why;
+  if (!gpu::compiled()) {  // a build without CUDA (e.g. the sanitizer build): the stub's contract
+    EXPECT_FALSE(gpu::device_available(&why));
+    EXPECT_NE(why.find("SOFTINV_CUDA"), std::string::npos) << why;
+    EXPECT_THROW(gpu::make_sparse_backend(), NotCompiledError);
+    EXPECT_THROW(gpu::make_dense_backend(), NotCompiledError);
+    return;
+  }
   const bool available = gpu::device_available(&why);
   EXPECT_FALSE(gpu::device_description().empty());
   if (available) {
