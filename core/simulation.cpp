@@ -42,6 +42,15 @@ Simulation::Simulation(Scene& scene, const BackendFactory& backend, const qpcc::
     dofs.push_back(x_of(b).size());
   }
   backend_name_ = backends_.empty() ? "none" : backends_.front()->name();
+  // Collision surfaces and their trees are built once here and refitted each step.
+  for (const auto& m : scene_.sphere_contacts) {
+    sphere_surfaces_.emplace_back(m.surface_body, scene_.deformables[static_cast<std::size_t>(m.surface_body)]->mesh().surface,
+                                  x_of(m.surface_body));
+  }
+  for (const auto& m : scene_.mesh_contacts) {
+    mesh_surfaces_.emplace_back(m.body_b, scene_.deformables[static_cast<std::size_t>(m.body_b)]->mesh().surface,
+                                x_of(m.body_b));
+  }
   rows_.reset(dofs);
   H_.resize(dofs.size());
   const auto x = scene_.positions();
@@ -139,16 +148,16 @@ void Simulation::collision_phase(StepRecord& r) {
     found.insert(found.end(), c.begin(), c.end());
   }
   for (const auto& m : scene_.sphere_contacts) {
-    const CollisionSurface surface(m.surface_body, scene_.deformables[static_cast<std::size_t>(m.surface_body)]->mesh().surface,
-                                   xd[static_cast<std::size_t>(m.surface_body)]);
+    CollisionSurface& surface = sphere_surfaces_[static_cast<std::size_t>(&m - scene_.sphere_contacts.data())];
+    surface.update(xd[static_cast<std::size_t>(m.surface_body)]);
     const Eigen::VectorXd centre = m.sphere.body >= 0 ? xd[static_cast<std::size_t>(m.sphere.body)] : Eigen::VectorXd();
     auto c = m.sphere.body >= 0 ? sphere_contacts(surface, m.sphere, centre, scene_.proximity)
                                 : sphere_contacts(surface, m.sphere, scene_.proximity);
     found.insert(found.end(), c.begin(), c.end());
   }
   for (const auto& m : scene_.mesh_contacts) {
-    const CollisionSurface surface(m.body_b, scene_.deformables[static_cast<std::size_t>(m.body_b)]->mesh().surface,
-                                   xd[static_cast<std::size_t>(m.body_b)]);
+    CollisionSurface& surface = mesh_surfaces_[static_cast<std::size_t>(&m - scene_.mesh_contacts.data())];
+    surface.update(xd[static_cast<std::size_t>(m.body_b)]);
     auto c = mesh_contacts(xd[static_cast<std::size_t>(m.body_a)], m.nodes_a, m.body_a, surface, scene_.proximity);
     found.insert(found.end(), c.begin(), c.end());
   }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/collision_surface.hpp"
 #include "core/compliance_backend.hpp"
 #include "core/constraint_rows.hpp"
 #include "core/contact_frame.hpp"
@@ -97,6 +98,7 @@ class Simulation {
   std::vector<Eigen::VectorXd> x_free_, v_free_;
   std::vector<SparseRowMatrix> H_;
   ConstraintRows rows_;
+  std::vector<CollisionSurface> sphere_surfaces_, mesh_surfaces_;  // per contact model, refitted each step
   ContactList contacts_;
   ContactTracker tracker_;
   std::vector<double> previous_values_;  // actuator values at the end of the previous step
