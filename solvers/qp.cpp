@@ -1,8 +1,9 @@
 /// @file qp.cpp
-/// The primal active-set method of qp.hpp: null-space steps from a Householder QR of the active rows
-/// restricted to the free variables, Newton steps on a positive definite reduced Hessian, rays of zero
-/// curvature on a semi-definite one, a ratio test for the blocking constraint, and the most violated
-/// multiplier dropped at a stationary point of the working set.
+/// The primal active-set method of qp.hpp. Fixed variables (x_lower = x_upper) are eliminated; on the
+/// others the working set's normals (active rows and active bounds) have a QR kept up to date by Givens
+/// rotations (qp_factor.hpp), so an iteration costs O(n²) rather than a refactorisation's O(n³): Newton
+/// steps on the reduced Hessian Zᵀ H Z (Cholesky), rays of zero curvature where it is singular, a ratio
+/// test for the blocking constraint, the most violated multiplier dropped at a stationary point.
 
 #include "solvers/qp.hpp"
 
@@ -13,7 +14,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <Eigen/QR>
 
 #include "core/errors.hpp"
 
@@ -26,15 +26,18 @@ using Eigen::VectorXd;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// A direction component below this × ‖p‖∞ ‖row‖∞ is round-off: it cannot block.
 constexpr double kDirectionEps = 1e3 * std::numeric_limits<double>::epsilon();
-/// A row whose part orthogonal to the working set is below this × its norm is dependent on it.
+/// A normal whose part orthogonal to the working set is below this × its norm is dependent on it.
 constexpr double kDependenceEps = 1e-10;
+/// The gradient and the row values, updated along each step, are recomputed exactly this often
+/// (iterations): it bounds the drift of the updates at a cost of one O(n²) product per period.
+constexpr int kRefreshPeriod = 16;
 
 void check_sizes(const Problem& p) {
   const Index n = p.H.rows();
-  auto expect = [](bool ok, const std::string& what, Index want, Index got) {
+  auto expect = [](bool ok, const char* what, Index want, Index got) {
     if (!ok) {
-      throw InvalidArgument("qp::solve: expected " + what + " of size " + std::to_string(want) + ", got " +
-                            std::to_string(got));
+      throw InvalidArgument(std::string("qp::solve: expected ") + what + " of size " + std::to_string(want) +
+                            ", got " + std::to_string(got));
     }
   };
   expect(p.H.cols() == n, "H columns", n, p.H.cols());
@@ -55,29 +58,77 @@ class ActiveSet {
  public:
   ActiveSet(const Problem& p, const Settings& s, Buffers& ws, Result& r) : p_(p), s_(s), ws_(ws), r_(r) {}
 
+  void prepare();
+  void refresh();
   void set_tolerances();
-  bool feasible() const;
-  void init_working_set(bool use_states);
+  [[nodiscard]] bool feasible() const;
+  void build_working_set(bool use_states, bool require_on_bound);
+  bool project_onto_working_set();
   void iterate(int max_iterations);
 
  private:
-  void collect_sets();
-  bool factorise();
+  [[nodiscard]] bool is_row(Index entry) const { return entry >= 0; }
+  [[nodiscard]] Index var_of(Index entry) const { return ws_.free_vars[static_cast<std::size_t>(-1 - entry)]; }
+  bool add_row(Index i, Active state);
+  bool add_bound(Index p, Active state);
+  bool reduced_hessian_cholesky(double shift);
   bool compute_step();
-  void scatter_step();
   void take_step();
+  void move(double alpha);
   bool drop_violated_multiplier();
   bool curvature_is_nonnegative();
-  void add_row_if_independent(Index i, Active state, MatrixXd& basis, Index& k);
 
   const Problem& p_;
   const Settings& s_;
   Buffers& ws_;
   Result& r_;
-  Eigen::HouseholderQR<MatrixXd> qr_;
   double dual_tol_ = 0, curvature_tol_ = 0;
   bool ray_ = false, zero_hessian_ = false;
 };
+
+/// Free variables, H and C on them, row scales, the empty working set; fixed variables set to their value.
+void ActiveSet::prepare() {
+  const Index n = p_.H.rows(), m = p_.C.rows();
+  ws_.free_vars.clear();
+  ws_.free_pos.assign(static_cast<std::size_t>(n), -1);
+  for (Index j = 0; j < n; ++j) {
+    if (p_.x_lower[j] == p_.x_upper[j]) {
+      r_.x[j] = p_.x_lower[j];
+      continue;
+    }
+    ws_.free_pos[static_cast<std::size_t>(j)] = static_cast<Index>(ws_.free_vars.size());
+    ws_.free_vars.push_back(j);
+  }
+  const auto nf = static_cast<Index>(ws_.free_vars.size());
+  ws_.HF.resize(nf, nf);
+  ws_.CT.resize(nf, m);
+  for (Index b = 0; b < nf; ++b) {
+    const Index jb = ws_.free_vars[static_cast<std::size_t>(b)];
+    for (Index a = 0; a < nf; ++a) ws_.HF(a, b) = p_.H(ws_.free_vars[static_cast<std::size_t>(a)], jb);
+    ws_.CT.row(b) = p_.C.col(jb).transpose();
+  }
+  ws_.row_scale.resize(m);
+  for (Index i = 0; i < m; ++i) ws_.row_scale[i] = n ? p_.C.row(i).lpNorm<Eigen::Infinity>() : 0.0;
+  zero_hessian_ = n == 0 || p_.H.lpNorm<Eigen::Infinity>() == 0.0;
+  ws_.factor.reset(ws_.HF, zero_hessian_);
+  ws_.working.clear();
+  ws_.ignored.assign(static_cast<std::size_t>(m + n), 0);
+  for (auto* v : {&ws_.grad_free, &ws_.gz, &ws_.pz, &ws_.pf, &ws_.hp, &ws_.tmp, &ws_.mu}) v->resize(nf);
+  ws_.Hz.resize(nf, nf);
+  r_.row_state.assign(static_cast<std::size_t>(m), Active::inactive);
+  r_.bound_state.assign(static_cast<std::size_t>(n), Active::inactive);
+  for (Index j = 0; j < n; ++j) {
+    if (ws_.free_pos[static_cast<std::size_t>(j)] < 0) r_.bound_state[static_cast<std::size_t>(j)] = Active::equality;
+  }
+}
+
+/// The exact gradient H x + g (on the free variables) and the row values C x.
+void ActiveSet::refresh() {
+  ws_.grad.noalias() = p_.H * r_.x;
+  ws_.grad += p_.g;
+  for (std::size_t b = 0; b < ws_.free_vars.size(); ++b) ws_.grad_free[static_cast<Index>(b)] = ws_.grad[ws_.free_vars[b]];
+  ws_.cx.noalias() = p_.C * r_.x;
+}
 
 void ActiveSet::set_tolerances() {
   const Index n = p_.H.rows(), m = p_.C.rows();
@@ -86,8 +137,7 @@ void ActiveSet::set_tolerances() {
   ws_.row_tol.resize(m);
   for (Index i = 0; i < m; ++i) {
     const double b = std::max(finite_abs(p_.c_lower[i]), finite_abs(p_.c_upper[i]));
-    const double row = n ? p_.C.row(i).lpNorm<Eigen::Infinity>() : 0.0;
-    ws_.row_tol[i] = s_.feasibility_tolerance * std::max({b, row * xs, std::numeric_limits<double>::min()});
+    ws_.row_tol[i] = s_.feasibility_tolerance * std::max({b, ws_.row_scale[i] * xs, std::numeric_limits<double>::min()});
   }
   ws_.bound_tol.resize(n);
   for (Index j = 0; j < n; ++j) {
@@ -98,259 +148,258 @@ void ActiveSet::set_tolerances() {
   const double gs = n ? p_.g.lpNorm<Eigen::Infinity>() : 0.0;
   dual_tol_ = s_.optimality_tolerance * std::max(gs + h * xs, std::numeric_limits<double>::min());
   curvature_tol_ = s_.curvature_tolerance * std::max(h, std::numeric_limits<double>::min());
-  zero_hessian_ = h == 0.0;
 }
 
+/// Uses ws_.cx: call refresh() first.
 bool ActiveSet::feasible() const {
   for (Index j = 0; j < r_.x.size(); ++j) {
     if (violation(r_.x[j], p_.x_lower[j], p_.x_upper[j]) > ws_.bound_tol[j]) return false;
   }
   for (Index i = 0; i < p_.C.rows(); ++i) {
-    if (violation(p_.C.row(i).dot(r_.x), p_.c_lower[i], p_.c_upper[i]) > ws_.row_tol[i]) return false;
+    if (violation(ws_.cx[i], p_.c_lower[i], p_.c_upper[i]) > ws_.row_tol[i]) return false;
   }
   return true;
 }
 
-void ActiveSet::add_row_if_independent(Index i, Active state, MatrixXd& basis, Index& k) {
-  const auto& F = ws_.free_vars;
-  VectorXd v(static_cast<Index>(F.size()));
-  for (std::size_t a = 0; a < F.size(); ++a) v[static_cast<Index>(a)] = p_.C(i, F[a]);
-  const double norm0 = v.norm();
-  for (int pass = 0; pass < 2; ++pass) v -= basis.leftCols(k) * (basis.leftCols(k).transpose() * v);
-  const double norm = v.norm();
-  if (norm0 == 0.0 || norm <= kDependenceEps * norm0 || k >= basis.cols()) return;
-  basis.col(k++) = v / norm;
+bool ActiveSet::add_row(Index i, Active state) {
+  if (!ws_.factor.add(ws_.CT.col(i), kDependenceEps)) return false;
+  ws_.working.push_back(i);
   r_.row_state[static_cast<std::size_t>(i)] = state;
+  return true;
 }
 
-/// Working set at a feasible x: fixed variables and equality rows always; with use_states, the bounds
-/// and rows marked active in r_ where x is on them (x is snapped onto the bound). Rows are kept only
-/// if independent of those already taken.
-void ActiveSet::init_working_set(bool use_states) {
-  const Index n = p_.H.rows(), m = p_.C.rows();
-  std::vector<Active> rows = use_states && static_cast<Index>(r_.row_state.size()) == m
-                                 ? r_.row_state : std::vector<Active>(static_cast<std::size_t>(m), Active::inactive);
-  const bool bounds_given = use_states && static_cast<Index>(r_.bound_state.size()) == n;
-  r_.bound_state.resize(static_cast<std::size_t>(n));
-  for (Index j = 0; j < n; ++j) {
-    const auto sj = static_cast<std::size_t>(j);
-    const Active want = bounds_given ? r_.bound_state[sj] : Active::inactive;
-    Active state = Active::inactive;
-    if (p_.x_lower[j] == p_.x_upper[j]) state = Active::equality;
-    else if (want == Active::lower && std::abs(r_.x[j] - p_.x_lower[j]) <= ws_.bound_tol[j]) state = Active::lower;
-    else if (want == Active::upper && std::abs(r_.x[j] - p_.x_upper[j]) <= ws_.bound_tol[j]) state = Active::upper;
-    if (state == Active::equality || state == Active::lower) r_.x[j] = p_.x_lower[j];
-    if (state == Active::upper) r_.x[j] = p_.x_upper[j];
-    r_.bound_state[sj] = state;
-  }
-  collect_sets();
-  r_.row_state.assign(static_cast<std::size_t>(m), Active::inactive);
-  MatrixXd basis(static_cast<Index>(ws_.free_vars.size()), static_cast<Index>(ws_.free_vars.size()));
-  Index k = 0;
+bool ActiveSet::add_bound(Index p, Active state) {
+  if (!ws_.factor.add_unit(p, kDependenceEps)) return false;
+  ws_.working.push_back(-1 - p);
+  r_.bound_state[static_cast<std::size_t>(ws_.free_vars[static_cast<std::size_t>(p)])] = state;
+  return true;
+}
+
+/// Working set: the equality rows always (those independent of the ones before); with use_states the
+/// bounds and rows of the preferred working set (ws_.saved_rows/saved_bounds, saved by the caller before
+/// prepare()), and with require_on_bound only those x is on. Dependent ones are left out.
+void ActiveSet::build_working_set(bool use_states, bool require_on_bound) {
+  const Index m = p_.C.rows();
   for (Index i = 0; i < m; ++i) {
-    if (p_.c_lower[i] == p_.c_upper[i]) add_row_if_independent(i, Active::equality, basis, k);
+    if (p_.c_lower[i] == p_.c_upper[i] && std::isfinite(p_.c_lower[i])) add_row(i, Active::equality);
   }
-  for (Index i = 0; i < m; ++i) {
+  if (!use_states) return;
+  const std::vector<Active>& rows = ws_.saved_rows;
+  const std::vector<Active>& bounds = ws_.saved_bounds;
+  for (std::size_t b = 0; b < ws_.free_vars.size() && !bounds.empty(); ++b) {
+    const Index j = ws_.free_vars[b];
+    const Active want = bounds[static_cast<std::size_t>(j)];
+    if (want != Active::lower && want != Active::upper) continue;
+    const double v = want == Active::lower ? p_.x_lower[j] : p_.x_upper[j];
+    if (!std::isfinite(v) || (require_on_bound && std::abs(r_.x[j] - v) > ws_.bound_tol[j])) continue;
+    add_bound(static_cast<Index>(b), want);
+  }
+  for (Index i = 0; i < m && !rows.empty(); ++i) {
     const Active want = rows[static_cast<std::size_t>(i)];
     if (p_.c_lower[i] == p_.c_upper[i] || (want != Active::lower && want != Active::upper)) continue;
-    const double v = p_.C.row(i).dot(r_.x), b = want == Active::lower ? p_.c_lower[i] : p_.c_upper[i];
-    if (std::isfinite(b) && std::abs(v - b) <= ws_.row_tol[i]) add_row_if_independent(i, want, basis, k);
+    const double v = want == Active::lower ? p_.c_lower[i] : p_.c_upper[i];
+    if (!std::isfinite(v) || (require_on_bound && std::abs(ws_.cx[i] - v) > ws_.row_tol[i])) continue;
+    add_row(i, want);
   }
 }
 
-void ActiveSet::collect_sets() {
-  ws_.free_vars.clear();
-  ws_.bound_vars.clear();
-  ws_.active_rows.clear();
-  for (std::size_t j = 0; j < r_.bound_state.size(); ++j) {
-    (r_.bound_state[j] == Active::inactive ? ws_.free_vars : ws_.bound_vars).push_back(static_cast<Index>(j));
+/// Moves x by the least-norm correction that puts it on every constraint of the working set. False if
+/// the result is not finite.
+bool ActiveSet::project_onto_working_set() {
+  const Index k = ws_.factor.k();
+  if (k == 0) return true;
+  for (Index c = 0; c < k; ++c) {
+    const Index e = ws_.working[static_cast<std::size_t>(c)];
+    if (is_row(e)) {
+      const Active st = r_.row_state[static_cast<std::size_t>(e)];
+      ws_.tmp[c] = (st == Active::upper ? p_.c_upper[e] : p_.c_lower[e]) - ws_.cx[e];
+    } else {
+      const Index j = var_of(e);
+      const Active st = r_.bound_state[static_cast<std::size_t>(j)];
+      ws_.tmp[c] = (st == Active::upper ? p_.x_upper[j] : p_.x_lower[j]) - r_.x[j];
+    }
   }
-  for (std::size_t i = 0; i < r_.row_state.size(); ++i) {
-    if (r_.row_state[i] != Active::inactive) ws_.active_rows.push_back(static_cast<Index>(i));
+  ws_.factor.least_norm(ws_.tmp, ws_.pf);
+  for (std::size_t b = 0; b < ws_.free_vars.size(); ++b) r_.x[ws_.free_vars[b]] += ws_.pf[static_cast<Index>(b)];
+  for (Index c = 0; c < k; ++c) {  // exactly on the active bounds
+    const Index e = ws_.working[static_cast<std::size_t>(c)];
+    if (is_row(e)) continue;
+    const Index j = var_of(e);
+    r_.x[j] = r_.bound_state[static_cast<std::size_t>(j)] == Active::upper ? p_.x_upper[j] : p_.x_lower[j];
   }
+  refresh();
+  return r_.x.allFinite();
 }
 
-/// QR of the active rows restricted to the free variables, null-space basis Z, reduced gradient gz.
-bool ActiveSet::factorise() {
-  const auto& F = ws_.free_vars;
-  const auto& R = ws_.active_rows;
-  const auto nF = static_cast<Index>(F.size()), k = static_cast<Index>(R.size());
-  if (k > nF) return false;
-  ws_.AF.resize(nF, k);
-  for (Index a = 0; a < k; ++a) {
-    for (Index b = 0; b < nF; ++b) ws_.AF(b, a) = p_.C(R[static_cast<std::size_t>(a)], F[static_cast<std::size_t>(b)]);
-  }
-  // Only the null-space columns of Q are formed: Z = Q [0; I] costs O(nF k nz), not O(nF² k).
-  ws_.Z.setZero(nF, nF - k);
-  ws_.Z.bottomRows(nF - k).setIdentity();
-  if (k > 0) {
-    qr_.compute(ws_.AF);
-    ws_.Z.applyOnTheLeft(qr_.householderQ());
-  }
-  ws_.xf.resize(nF);
-  for (Index b = 0; b < nF; ++b) ws_.xf[b] = ws_.grad[F[static_cast<std::size_t>(b)]];
-  ws_.gz.noalias() = ws_.Z.transpose() * ws_.xf;
-  return true;
+/// Zᵀ H Z + shift I into ws_.Hz and its Cholesky in place. False if not positive definite.
+bool ActiveSet::reduced_hessian_cholesky(double shift) {
+  const Index nz = ws_.factor.n() - ws_.factor.k();
+  auto Hz = ws_.Hz.topLeftCorner(nz, nz);
+  Hz.noalias() = ws_.factor.Z().transpose() * ws_.factor.HZ();
+  Hz.diagonal().array() += shift;
+  Eigen::Ref<MatrixXd> ref(Hz);
+  const Eigen::LLT<Eigen::Ref<MatrixXd>> llt(ref);  // in place: no allocation
+  return llt.info() == Eigen::Success;
 }
 
 /// At a KKT point: no negative curvature on the working set's null space (else a saddle, not a minimum).
 bool ActiveSet::curvature_is_nonnegative() {
-  const auto& F = ws_.free_vars;
-  const auto nF = static_cast<Index>(F.size()), nz = nF - static_cast<Index>(ws_.active_rows.size());
+  const Index nz = ws_.factor.n() - ws_.factor.k();
   if (nz == 0 || zero_hessian_) return true;
-  const auto& Z = ws_.Z;
-  ws_.HF.resize(nF, nF);
-  for (Index b = 0; b < nF; ++b) {
-    for (Index a = 0; a < nF; ++a) ws_.HF(a, b) = p_.H(F[static_cast<std::size_t>(a)], F[static_cast<std::size_t>(b)]);
-  }
-  ws_.HZ.noalias() = ws_.HF * Z;
-  ws_.Hz.noalias() = Z.transpose() * ws_.HZ;
-  ws_.Hz.diagonal().array() += curvature_tol_;  // zero curvature is allowed: the shift keeps it positive
-  if (Eigen::LLT<MatrixXd>(ws_.Hz).info() == Eigen::Success) return true;
-  ws_.Hz.diagonal().array() -= curvature_tol_;
-  return Eigen::SelfAdjointEigenSolver<MatrixXd>(ws_.Hz, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() >= -curvature_tol_;
+  if (reduced_hessian_cholesky(curvature_tol_)) return true;  // zero curvature allowed: the shift keeps it positive
+  const MatrixXd Hz = ws_.factor.Z().transpose() * ws_.factor.HZ();
+  return Eigen::SelfAdjointEigenSolver<MatrixXd>(Hz, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() >= -curvature_tol_;
 }
 
 /// Newton step on the reduced Hessian, or a descending ray where it is singular. False: indefinite.
+/// Fills pz (nz), pf = Z pz and hp = H pf on the free variables.
 bool ActiveSet::compute_step() {
-  const auto& F = ws_.free_vars;
-  const auto nF = static_cast<Index>(F.size()), nz = nF - static_cast<Index>(ws_.active_rows.size());
-  const auto& Z = ws_.Z;
+  const Index nz = ws_.factor.n() - ws_.factor.k();
+  auto pz = ws_.pz.head(nz);
+  const auto gz = ws_.gz.head(nz);
   ray_ = false;
   if (zero_hessian_) {
     ray_ = true;
-    ws_.pz = -ws_.gz;
-    ws_.xf.noalias() = Z * ws_.pz;
-    scatter_step();
-    return true;
-  }
-  ws_.HF.resize(nF, nF);
-  for (Index b = 0; b < nF; ++b) {
-    for (Index a = 0; a < nF; ++a) ws_.HF(a, b) = p_.H(F[static_cast<std::size_t>(a)], F[static_cast<std::size_t>(b)]);
-  }
-  ws_.HZ.noalias() = ws_.HF * Z;
-  ws_.Hz.noalias() = Z.transpose() * ws_.HZ;
-  Eigen::LLT<MatrixXd> llt(ws_.Hz);
-  if (llt.info() == Eigen::Success && llt.matrixLLT().diagonal().minCoeff() > std::sqrt(curvature_tol_)) {
-    ws_.pz = -llt.solve(ws_.gz);
-  } else {
-    Eigen::SelfAdjointEigenSolver<MatrixXd> eig(ws_.Hz);
+    pz = -gz;
+  } else if (reduced_hessian_cholesky(0.0) &&
+             ws_.Hz.topLeftCorner(nz, nz).diagonal().minCoeff() > std::sqrt(curvature_tol_)) {
+    pz = -gz;
+    ws_.Hz.topLeftCorner(nz, nz).triangularView<Eigen::Lower>().solveInPlace(pz);
+    ws_.Hz.topLeftCorner(nz, nz).triangularView<Eigen::Lower>().transpose().solveInPlace(pz);
+  } else {  // semi-definite or indefinite: the eigen-decomposition (this path allocates)
+    const MatrixXd Hz = ws_.factor.Z().transpose() * ws_.factor.HZ();
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(Hz);
     const VectorXd& ev = eig.eigenvalues();
     if (ev.minCoeff() < -curvature_tol_) return false;
-    const VectorXd gv = eig.eigenvectors().transpose() * ws_.gz;
+    const VectorXd gv = eig.eigenvectors().transpose() * gz;
     VectorXd pv = VectorXd::Zero(nz), rv = VectorXd::Zero(nz);
     for (Index c = 0; c < nz; ++c) {
       if (ev[c] > curvature_tol_) pv[c] = -gv[c] / ev[c];
       else rv[c] = -gv[c];
     }
     ray_ = rv.lpNorm<Eigen::Infinity>() > dual_tol_;
-    ws_.pz = eig.eigenvectors() * (ray_ ? rv : pv);
+    pz = eig.eigenvectors() * (ray_ ? rv : pv);
   }
-  ws_.xf.noalias() = Z * ws_.pz;
-  scatter_step();
+  ws_.pf.noalias() = ws_.factor.Z() * pz;
+  if (zero_hessian_) ws_.hp.setZero();
+  else ws_.hp.noalias() = ws_.factor.HZ() * pz;
   return true;
 }
 
-void ActiveSet::scatter_step() {
-  const auto& F = ws_.free_vars;
-  ws_.step.setZero(p_.H.rows());
-  for (std::size_t b = 0; b < F.size(); ++b) ws_.step[F[b]] = ws_.xf[static_cast<Index>(b)];
+void ActiveSet::move(double alpha) {
+  for (std::size_t b = 0; b < ws_.free_vars.size(); ++b) r_.x[ws_.free_vars[b]] += alpha * ws_.pf[static_cast<Index>(b)];
+  ws_.grad_free += alpha * ws_.hp;
+  ws_.cx += alpha * ws_.cp;
 }
 
-/// Ratio test along ws_.step, the move, and the blocking bound or row added to the working set.
+/// Ratio test along pf, the move, and the blocking bound or row added to the working set (or marked
+/// ignored when it turns out dependent on it).
 void ActiveSet::take_step() {
-  const VectorXd& p = ws_.step;
-  const double pn = p.lpNorm<Eigen::Infinity>();
+  const VectorXd& p = ws_.pf;
+  const Index m = p_.C.rows();
+  const double pn = p.size() ? p.lpNorm<Eigen::Infinity>() : 0.0;
   double alpha = ray_ ? kInf : 1.0;
-  Index block = -1;
-  bool block_is_row = false;
+  Index block = 0;
+  bool blocked = false;
   Active block_state = Active::inactive;
-  auto consider = [&](double v, double dv, double lo, double hi, double scale, Index idx, bool row) {
+  auto consider = [&](double v, double dv, double lo, double hi, double scale, Index entry) {
     if (std::abs(dv) <= kDirectionEps * pn * scale) return;
     const double b = dv < 0 ? lo : hi;
     if (!std::isfinite(b)) return;
     const double a = std::max(0.0, (b - v) / dv);
     if (a < alpha) {
-      alpha = a, block = idx, block_is_row = row;
+      alpha = a, block = entry, blocked = true;
       block_state = lo == hi ? Active::equality : (dv < 0 ? Active::lower : Active::upper);
     }
   };
-  for (Index j : ws_.free_vars) consider(r_.x[j], p[j], p_.x_lower[j], p_.x_upper[j], 1.0, j, false);
-  ws_.Cp.noalias() = p_.C * p;
-  for (Index i = 0; i < p_.C.rows(); ++i) {
-    if (r_.row_state[static_cast<std::size_t>(i)] != Active::inactive) continue;
-    consider(p_.C.row(i).dot(r_.x), ws_.Cp[i], p_.c_lower[i], p_.c_upper[i],
-             p_.C.row(i).lpNorm<Eigen::Infinity>(), i, true);
+  for (std::size_t b = 0; b < ws_.free_vars.size(); ++b) {
+    const Index j = ws_.free_vars[b];
+    if (r_.bound_state[static_cast<std::size_t>(j)] != Active::inactive || ws_.ignored[static_cast<std::size_t>(m + j)]) continue;
+    consider(r_.x[j], p[static_cast<Index>(b)], p_.x_lower[j], p_.x_upper[j], 1.0, -1 - static_cast<Index>(b));
+  }
+  ws_.cp.noalias() = ws_.CT.transpose() * p;
+  for (Index i = 0; i < m; ++i) {
+    if (r_.row_state[static_cast<std::size_t>(i)] != Active::inactive || ws_.ignored[static_cast<std::size_t>(i)]) continue;
+    consider(ws_.cx[i], ws_.cp[i], p_.c_lower[i], p_.c_upper[i], ws_.row_scale[i], i);
   }
   if (!std::isfinite(alpha)) {
     r_.status = Status::unbounded;
     return;
   }
-  r_.x += alpha * p;
-  if (block < 0) return;
-  if (block_is_row) {
-    r_.row_state[static_cast<std::size_t>(block)] = block_state;
-  } else {
-    r_.bound_state[static_cast<std::size_t>(block)] = block_state;
-    r_.x[block] = block_state == Active::upper ? p_.x_upper[block] : p_.x_lower[block];
+  move(alpha);
+  if (!blocked) return;
+  if (is_row(block)) {
+    if (!add_row(block, block_state)) ws_.ignored[static_cast<std::size_t>(block)] = 1;
+    return;
   }
+  const Index b = -1 - block, j = var_of(block);
+  r_.x[j] = block_state == Active::upper ? p_.x_upper[j] : p_.x_lower[j];
+  if (!add_bound(b, block_state)) ws_.ignored[static_cast<std::size_t>(m + j)] = 1;
 }
 
 /// Multipliers of the working set at a stationary point; drops the most violated. False: optimal.
 bool ActiveSet::drop_violated_multiplier() {
-  const auto& F = ws_.free_vars;
-  const auto& R = ws_.active_rows;
-  const auto k = static_cast<Index>(R.size());
+  const Index k = ws_.factor.k();
   r_.y.setZero(p_.C.rows());
   r_.z.setZero(p_.H.rows());
-  if (k > 0) {
-    for (std::size_t b = 0; b < F.size(); ++b) ws_.xf[static_cast<Index>(b)] = ws_.grad[F[b]];
-    ws_.xf.applyOnTheLeft(qr_.householderQ().transpose());
-    const VectorXd yR = qr_.matrixQR().topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(ws_.xf.head(k));
-    for (Index a = 0; a < k; ++a) r_.y[R[static_cast<std::size_t>(a)]] = yR[a];
-  }
-  for (Index j : ws_.bound_vars) r_.z[j] = ws_.grad[j] - p_.C.col(j).dot(r_.y);
+  ws_.factor.range_solve(ws_.grad_free, ws_.tmp, ws_.mu);
   double worst = dual_tol_;
   Index drop = -1;
-  bool drop_row = false;
-  for (Index i : R) {
-    const Active st = r_.row_state[static_cast<std::size_t>(i)];
-    const double scale = p_.C.row(i).lpNorm<Eigen::Infinity>();
-    const double v = st == Active::lower ? -r_.y[i] * scale : (st == Active::upper ? r_.y[i] * scale : 0.0);
-    if (v > worst) worst = v, drop = i, drop_row = true;
-  }
-  for (Index j : ws_.bound_vars) {
-    const Active st = r_.bound_state[static_cast<std::size_t>(j)];
-    const double v = st == Active::lower ? -r_.z[j] : (st == Active::upper ? r_.z[j] : 0.0);
-    if (v > worst) worst = v, drop = j, drop_row = false;
+  for (Index c = 0; c < k; ++c) {
+    const Index e = ws_.working[static_cast<std::size_t>(c)];
+    const double mu = ws_.mu[c];
+    Active st = Active::inactive;
+    double scale = 1.0;
+    if (is_row(e)) {
+      r_.y[e] = mu;
+      st = r_.row_state[static_cast<std::size_t>(e)];
+      scale = ws_.row_scale[e];
+    } else {
+      r_.z[var_of(e)] = mu;
+      st = r_.bound_state[static_cast<std::size_t>(var_of(e))];
+    }
+    const double v = st == Active::lower ? -mu * scale : (st == Active::upper ? mu * scale : 0.0);
+    if (v > worst) worst = v, drop = c;
   }
   if (drop < 0) return false;
-  (drop_row ? r_.row_state : r_.bound_state)[static_cast<std::size_t>(drop)] = Active::inactive;
+  const Index e = ws_.working[static_cast<std::size_t>(drop)];
+  (is_row(e) ? r_.row_state[static_cast<std::size_t>(e)] : r_.bound_state[static_cast<std::size_t>(var_of(e))]) =
+      Active::inactive;
+  ws_.factor.remove(drop, ws_.HF);
+  ws_.working.erase(ws_.working.begin() + drop);
+  std::fill(ws_.ignored.begin(), ws_.ignored.end(), std::uint8_t{0});
   return true;
 }
 
 void ActiveSet::iterate(int max_iterations) {
+  bool fresh = false;
   for (int it = 0;; ++it) {
     if (it >= max_iterations) {
       r_.status = Status::iteration_limit;
       return;
     }
-    collect_sets();
-    ws_.grad.noalias() = p_.H * r_.x;
-    ws_.grad += p_.g;
-    if (!ws_.grad.allFinite() || !factorise()) {
+    if (it % kRefreshPeriod == 0 && !fresh) refresh(), fresh = true;
+    if (!ws_.grad_free.allFinite() || !r_.x.allFinite()) {
       r_.status = Status::numerical_failure;
       return;
     }
-    const bool stationary = ws_.gz.size() == 0 || ws_.gz.lpNorm<Eigen::Infinity>() <= dual_tol_;
+    const Index nz = ws_.factor.n() - ws_.factor.k();
+    ws_.gz.head(nz).noalias() = ws_.factor.Z().transpose() * ws_.grad_free;
+    const bool stationary = nz == 0 || ws_.gz.head(nz).lpNorm<Eigen::Infinity>() <= dual_tol_;
     if (!stationary) {
       if (!compute_step()) {
         r_.status = Status::indefinite;
         return;
       }
       take_step();
+      fresh = false;
       ++r_.iterations;
       if (r_.status == Status::unbounded) return;
+      continue;
+    }
+    if (!fresh) {  // the multipliers from the exact gradient: re-check stationarity with it
+      refresh(), fresh = true;
+      --it;
       continue;
     }
     if (!drop_violated_multiplier()) {
@@ -376,7 +425,7 @@ void build_phase1(const Problem& p, Workspace& ws) {
   q.c_lower.setConstant(2 * m, -kInf);
   q.c_upper.setConstant(2 * m, kInf);
   for (Index i = 0; i < m; ++i) {
-    const double s = p.C.row(i).lpNorm<Eigen::Infinity>();
+    const double s = ws.main.row_scale[i];
     if (s == 0.0) continue;
     if (std::isfinite(p.c_lower[i])) {
       q.C.row(2 * i) << p.C.row(i), s;
@@ -389,9 +438,11 @@ void build_phase1(const Problem& p, Workspace& ws) {
   }
 }
 
-/// Moves r.x to a feasible point. Returns the status: solved (feasible), infeasible, or a failure.
+/// Moves r.x to the least infeasible point (phase 1 solved) and leaves its working set, mapped back
+/// (relaxed row 2i: lower side of row i, 2i + 1: upper side), in ws.main.saved_rows/saved_bounds.
+/// Returns solved, infeasible (inconsistent bounds, an unsatisfiable zero row), or a failure.
 Status phase1(const Problem& p, const Settings& s, Workspace& ws, Result& r, int max_iterations) {
-  const Index n = p.H.rows();
+  const Index n = p.H.rows(), m = p.C.rows();
   for (Index j = 0; j < n; ++j) {
     if (p.x_lower[j] > p.x_upper[j]) return Status::infeasible;
     r.x[j] = std::clamp(r.x[j], std::max(p.x_lower[j], -std::numeric_limits<double>::max()),
@@ -401,38 +452,38 @@ Status phase1(const Problem& p, const Settings& s, Workspace& ws, Result& r, int
   Result& q = ws.phase1_result;
   q.x.resize(n + 1);
   q.x.head(n) = r.x;
+  ws.main.cx.noalias() = p.C * r.x;
   double t = 0;
-  for (Index i = 0; i < p.C.rows(); ++i) {
+  for (Index i = 0; i < m; ++i) {
     if (p.c_lower[i] > p.c_upper[i]) return Status::infeasible;
-    const double sc = p.C.row(i).lpNorm<Eigen::Infinity>(), v = violation(p.C.row(i).dot(r.x), p.c_lower[i], p.c_upper[i]);
-    if (sc == 0.0 && v > ws.row_tol[i]) return Status::infeasible;
+    const double sc = ws.main.row_scale[i], v = violation(ws.main.cx[i], p.c_lower[i], p.c_upper[i]);
+    if (sc == 0.0 && v > ws.main.row_tol[i]) return Status::infeasible;
     if (sc > 0.0) t = std::max(t, v / sc);
   }
   q.x[n] = t;
   q.iterations = 0;
   q.status = Status::numerical_failure;
-  ActiveSet solver(ws.phase1, s, ws, q);
+  ActiveSet solver(ws.phase1, s, ws.phase1_buffers, q);
+  solver.prepare();
+  solver.refresh();
   solver.set_tolerances();
-  solver.init_working_set(false);
+  solver.build_working_set(false, false);
   solver.iterate(max_iterations);
   r.iterations += q.iterations;
   if (q.status != Status::solved) return q.status == Status::unbounded ? Status::numerical_failure : q.status;
-  r.x = q.x.head(n);  // the least infeasible point when the problem is infeasible
-  // Phase 1's working set, mapped back (relaxed row 2i: lower side of row i, 2i + 1: upper side), is
-  // phase 2's preferred one: those constraints are tight at the new point.
-  r.row_state.assign(static_cast<std::size_t>(p.C.rows()), Active::inactive);
-  for (Index i = 0; i < p.C.rows(); ++i) {
+  r.x = q.x.head(n);
+  ws.main.saved_rows.assign(static_cast<std::size_t>(m), Active::inactive);
+  for (Index i = 0; i < m; ++i) {
     const auto si = static_cast<std::size_t>(i);
-    if (q.row_state[2 * si] != Active::inactive) r.row_state[si] = Active::lower;
-    if (q.row_state[2 * si + 1] != Active::inactive) r.row_state[si] = Active::upper;
+    if (q.row_state[2 * si] != Active::inactive) ws.main.saved_rows[si] = Active::lower;
+    if (q.row_state[2 * si + 1] != Active::inactive) ws.main.saved_rows[si] = Active::upper;
   }
-  r.bound_state.assign(q.bound_state.begin(), q.bound_state.begin() + n);
-  ActiveSet check(p, s, ws, r);
-  check.set_tolerances();
-  return check.feasible() ? Status::solved : Status::infeasible;
+  ws.main.saved_bounds.assign(q.bound_state.begin(), q.bound_state.begin() + n);
+  return Status::solved;
 }
 
-void finish(const Problem& p, Result& r) {
+/// Objective, residuals and the multipliers of the fixed variables, from the exact products.
+void finish(const Problem& p, Buffers& b, Result& r) {
   const Index n = p.H.rows(), m = p.C.rows();
   if (r.y.size() != m) r.y.setZero(m);
   if (r.z.size() != n) r.z.setZero(n);
@@ -440,49 +491,46 @@ void finish(const Problem& p, Result& r) {
     r.y.setZero();
     r.z.setZero();
   }
-  r.objective = 0.5 * r.x.dot(p.H * r.x) + p.g.dot(r.x);
-  r.dual_residual = n ? (p.H * r.x + p.g - p.C.transpose() * r.y - r.z).lpNorm<Eigen::Infinity>() : 0.0;
+  b.grad.noalias() = p.H * r.x;
+  r.objective = 0.5 * r.x.dot(b.grad) + p.g.dot(r.x);
+  b.grad += p.g;
+  b.x0.noalias() = p.C.transpose() * r.y;
+  for (Index j = 0; j < n; ++j) {
+    if (r.status == Status::solved && p.x_lower[j] == p.x_upper[j]) r.z[j] = b.grad[j] - b.x0[j];
+  }
+  r.dual_residual = n ? (b.grad - b.x0 - r.z).lpNorm<Eigen::Infinity>() : 0.0;
+  b.cx.noalias() = p.C * r.x;
   r.primal_residual = 0;
   for (Index j = 0; j < n; ++j) r.primal_residual = std::max(r.primal_residual, violation(r.x[j], p.x_lower[j], p.x_upper[j]));
-  for (Index i = 0; i < m; ++i) {
-    r.primal_residual = std::max(r.primal_residual, violation(p.C.row(i).dot(r.x), p.c_lower[i], p.c_upper[i]));
-  }
+  for (Index i = 0; i < m; ++i) r.primal_residual = std::max(r.primal_residual, violation(b.cx[i], p.c_lower[i], p.c_upper[i]));
   if (!r.x.allFinite() || !std::isfinite(r.objective)) r.status = Status::numerical_failure;
 }
 
-/// Warm start: moves x by the least-norm correction that puts it on the preferred working set (the given
-/// states and the equality rows), keeping the move only if the point stays feasible.
-void project_onto_working_set(const Problem& p, const Settings& s, Workspace& ws, Result& r) {
-  const Index n = p.H.rows(), m = p.C.rows();
-  if (static_cast<Index>(r.row_state.size()) != m || static_cast<Index>(r.bound_state.size()) != n) return;
-  const VectorXd x0 = r.x;
-  std::vector<Index> free, rows;
-  for (Index j = 0; j < n; ++j) {
-    const Active st = r.bound_state[static_cast<std::size_t>(j)];
-    const double b = st == Active::upper ? p.x_upper[j] : p.x_lower[j];
-    if (st != Active::inactive && std::isfinite(b)) r.x[j] = b;
-    else free.push_back(j);
-  }
-  for (Index i = 0; i < m; ++i) {
-    const Active st = r.row_state[static_cast<std::size_t>(i)];
-    if (p.c_lower[i] == p.c_upper[i] || (st == Active::lower && std::isfinite(p.c_lower[i])) ||
-        (st == Active::upper && std::isfinite(p.c_upper[i]))) rows.push_back(i);
-  }
-  if (!rows.empty() && !free.empty()) {
-    MatrixXd A(static_cast<Index>(rows.size()), static_cast<Index>(free.size()));
-    VectorXd res(A.rows());
-    for (Index a = 0; a < A.rows(); ++a) {
-      const Index i = rows[static_cast<std::size_t>(a)];
-      const Active st = r.row_state[static_cast<std::size_t>(i)];
-      res[a] = (st == Active::upper ? p.c_upper[i] : p.c_lower[i]) - p.C.row(i).dot(r.x);
-      for (Index b = 0; b < A.cols(); ++b) A(a, b) = p.C(i, free[static_cast<std::size_t>(b)]);
+/// The start: the preferred working set (warm) or the equality rows (cold), x moved onto it by the
+/// least-norm correction; phase 1 if that point is infeasible. False when the solve ends there.
+bool start(const Problem& problem, const Settings& settings, Workspace& ws, Result& result, ActiveSet& solver,
+           bool warm, int max_it) {
+  solver.prepare();
+  solver.refresh();
+  solver.set_tolerances();
+  ws.main.x0 = result.x;
+  solver.build_working_set(warm, false);
+  if (solver.project_onto_working_set() && solver.feasible()) return true;
+  result.x = ws.main.x0;
+  const Status s1 = phase1(problem, settings, ws, result, max_it);
+  if (s1 == Status::solved) {
+    solver.prepare();
+    solver.refresh();
+    solver.set_tolerances();
+    if (solver.feasible()) {
+      solver.build_working_set(true, true);
+      return true;
     }
-    const VectorXd dx = A.completeOrthogonalDecomposition().solve(res);
-    for (Index b = 0; b < A.cols(); ++b) r.x[free[static_cast<std::size_t>(b)]] += dx[b];
   }
-  ActiveSet check(p, s, ws, r);
-  check.set_tolerances();
-  if (!r.x.allFinite() || !check.feasible()) r.x = x0;
+  result.status = s1 == Status::solved ? Status::infeasible : s1;  // the least infeasible point is kept
+  std::fill(result.row_state.begin(), result.row_state.end(), Active::inactive);
+  std::fill(result.bound_state.begin(), result.bound_state.end(), Active::inactive);
+  return false;
 }
 
 }  // namespace
@@ -497,24 +545,14 @@ void solve(const Problem& problem, const Settings& settings, Workspace& workspac
   }
   result.iterations = 0;
   result.status = Status::numerical_failure;
-  if (warm_start) project_onto_working_set(problem, settings, workspace, result);
-  ActiveSet solver(problem, settings, workspace, result);
-  solver.set_tolerances();
-  if (!solver.feasible()) {
-    const Status s1 = phase1(problem, settings, workspace, result, max_it);
-    if (s1 != Status::solved) {
-      result.status = s1;
-      result.row_state.assign(static_cast<std::size_t>(m), Active::inactive);
-      result.bound_state.assign(static_cast<std::size_t>(n), Active::inactive);
-      finish(problem, result);
-      return;
-    }
-    solver.set_tolerances();
-    warm_start = true;  // start from phase 1's working set
-  }
-  solver.init_working_set(warm_start);
-  solver.iterate(max_it);
-  finish(problem, result);
+  Buffers& b = workspace.main;
+  if (warm_start && static_cast<Index>(result.row_state.size()) == m) b.saved_rows = result.row_state;
+  else b.saved_rows.clear();
+  if (warm_start && static_cast<Index>(result.bound_state.size()) == n) b.saved_bounds = result.bound_state;
+  else b.saved_bounds.clear();
+  ActiveSet solver(problem, settings, b, result);
+  if (start(problem, settings, workspace, result, solver, warm_start, max_it)) solver.iterate(max_it);
+  finish(problem, b, result);
 }
 
 const char* to_string(Status status) {

@@ -18,6 +18,8 @@
 
 #include <Eigen/Core>
 
+#include "solvers/qp_factor.hpp"
+
 namespace softinv::qp {
 
 /// How a QP solve ended.
@@ -66,16 +68,27 @@ struct Result {
   double dual_residual = 0;         ///< ‖H x + g − Cᵀ y − z‖∞
 };
 
-/// The active-set iteration's buffers.
+/// The active-set iteration's buffers, sized on first use and reused: a solve of a problem of the same
+/// size allocates nothing (except on the semi-definite path, whose eigen-decomposition allocates).
 struct Buffers {
-  Eigen::VectorXd grad, step, Cp, row_tol, bound_tol, xf, gz, pz;
-  Eigen::MatrixXd AF, Z, HF, HZ, Hz;
-  std::vector<Eigen::Index> free_vars, active_rows, bound_vars;
+  WorkingSetFactor factor;            ///< QR of the working set on the free variables, and H Z
+  Eigen::MatrixXd HF;                 ///< (nf × nf) H on the free (not fixed) variables
+  Eigen::MatrixXd CT;                 ///< (nf × m) C on the free variables, transposed (rows are columns)
+  Eigen::MatrixXd Hz;                 ///< (nf × nf) storage of the reduced Hessian Zᵀ H Z and its Cholesky
+  Eigen::VectorXd grad, grad_free, cx, cp, row_scale, row_tol, bound_tol;  ///< (n), (nf), (m) ...
+  Eigen::VectorXd gz, pz, pf, hp, tmp, mu, x0;                            ///< (nf) or (n)
+  std::vector<Eigen::Index> free_vars;   ///< (nf) the variables whose bounds differ
+  std::vector<Eigen::Index> free_pos;    ///< (n) position among free_vars, or -1 for a fixed variable
+  std::vector<Eigen::Index> working;     ///< the working set in factor column order: row i, or −1 − p for free variable p's bound
+  std::vector<std::uint8_t> ignored;     ///< (m + n) constraints found dependent on the working set, skipped by the ratio test
+  std::vector<Active> saved_rows, saved_bounds;  ///< the preferred working set of a warm start
 };
 
 /// Buffers of solve(): the method's and those of its phase 1 (a relaxed problem of n + 1 variables and
 /// 2 m rows). Reused between solves of problems of the same size.
-struct Workspace : Buffers {
+struct Workspace {
+  Buffers main;           ///< phase 2 (and the warm-start projection)
+  Buffers phase1_buffers; ///< phase 1
   Problem phase1;         ///< the relaxed problem
   Result phase1_result;   ///< its solution
 };

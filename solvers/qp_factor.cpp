@@ -1,0 +1,102 @@
+/// @file qp_factor.cpp
+/// Givens updates of the working set's QR (Golub & Van Loan, section 12.5): a new column is rotated
+/// into place from the bottom of Qᵀ a up; a removed column leaves R upper Hessenberg, restored by
+/// rotations of adjacent rows. Q is updated by the same rotations, and H Z with those that act on Z.
+#include "solvers/qp_factor.hpp"
+
+#include <cmath>
+
+namespace softinv::qp {
+
+void WorkingSetFactor::reset(const Eigen::MatrixXd& H, bool zero_hessian) {
+  n_ = H.rows();
+  k_ = 0;
+  zero_hessian_ = zero_hessian;
+  Q_.resize(n_, n_);  // no reallocation when n is unchanged
+  Q_.setIdentity();
+  R_.resize(n_, n_);
+  w_.resize(n_);
+  HQ_.resize(n_, n_);
+  if (zero_hessian_) HQ_.setZero();
+  else HQ_ = H;  // H Q with Q = I
+}
+
+void WorkingSetFactor::rotate_columns(Index i, Index j, double c, double s, bool hessian_too) {
+  auto rotate = [&](Eigen::MatrixXd& M) {
+    double* a = M.col(i).data();
+    double* b = M.col(j).data();
+    for (Index r = 0; r < n_; ++r) {
+      const double u = a[r], v = b[r];
+      a[r] = c * u + s * v;
+      b[r] = -s * u + c * v;
+    }
+  };
+  rotate(Q_);
+  if (hessian_too && !zero_hessian_) rotate(HQ_);
+}
+
+bool WorkingSetFactor::add(const Eigen::Ref<const Eigen::VectorXd>& a, double dependence_tolerance) {
+  if (k_ >= n_) return false;
+  w_.noalias() = Q_.transpose() * a;
+  const double norm_a = a.norm();
+  if (norm_a == 0.0 || w_.tail(n_ - k_).norm() <= dependence_tolerance * norm_a) return false;
+  for (Index i = n_ - 1; i > k_; --i) {
+    if (w_[i] == 0.0) continue;  // unit normals and sparse rows: most rotations are identities
+    const double r = std::hypot(w_[i - 1], w_[i]);
+    const double c = w_[i - 1] / r, s = w_[i] / r;
+    w_[i - 1] = r;
+    w_[i] = 0.0;
+    rotate_columns(i - 1, i, c, s, true);
+  }
+  R_.col(k_).head(k_ + 1) = w_.head(k_ + 1);
+  ++k_;
+  return true;
+}
+
+bool WorkingSetFactor::add_unit(Index p, double dependence_tolerance) {
+  w_ = Q_.row(p).transpose();
+  if (k_ >= n_ || w_.tail(n_ - k_).norm() <= dependence_tolerance) return false;
+  for (Index i = n_ - 1; i > k_; --i) {
+    if (w_[i] == 0.0) continue;
+    const double r = std::hypot(w_[i - 1], w_[i]);
+    const double c = w_[i - 1] / r, s = w_[i] / r;
+    w_[i - 1] = r;
+    w_[i] = 0.0;
+    rotate_columns(i - 1, i, c, s, true);
+  }
+  R_.col(k_).head(k_ + 1) = w_.head(k_ + 1);
+  ++k_;
+  return true;
+}
+
+void WorkingSetFactor::remove(Index j, const Eigen::MatrixXd& H) {
+  for (Index c = j; c + 1 < k_; ++c) R_.col(c).head(c + 2) = R_.col(c + 1).head(c + 2);
+  for (Index i = j; i + 1 < k_; ++i) {
+    const double a = R_(i, i), b = R_(i + 1, i);
+    if (b == 0.0) continue;
+    const double r = std::hypot(a, b);
+    const double c = a / r, s = b / r;
+    for (Index col = i; col + 1 < k_; ++col) {
+      const double u = R_(i, col), v = R_(i + 1, col);
+      R_(i, col) = c * u + s * v;
+      R_(i + 1, col) = -s * u + c * v;
+    }
+    R_(i + 1, i) = 0.0;
+    rotate_columns(i, i + 1, c, s, false);  // range columns: H Z is not affected
+  }
+  --k_;
+  if (!zero_hessian_) HQ_.col(k_).noalias() = H * Q_.col(k_);  // the column that joins Z
+}
+
+void WorkingSetFactor::range_solve(const Eigen::VectorXd& v, Eigen::VectorXd& tmp, Eigen::VectorXd& mu) const {
+  tmp.head(k_).noalias() = Y().transpose() * v;
+  mu.head(k_) = tmp.head(k_);
+  R().solveInPlace(mu.head(k_));
+}
+
+void WorkingSetFactor::least_norm(Eigen::VectorXd& r, Eigen::VectorXd& dx) const {
+  R_.topLeftCorner(k_, k_).transpose().triangularView<Eigen::Lower>().solveInPlace(r.head(k_));
+  dx.noalias() = Y() * r.head(k_);
+}
+
+}  // namespace softinv::qp

@@ -1,0 +1,55 @@
+#pragma once
+/// @file qp_factor.hpp
+/// The factorisation behind the active-set QP: the QR of the working set's constraint normals on the free
+/// variables, A = Q [R; 0] (A: n × k, Q: n × n orthogonal, R: k × k upper triangular), with
+/// Z = Q(:, k:n) a basis of the working set's null space, and the product H Q(:, k:n) kept beside it. A
+/// constraint entering or leaving the working set updates Q, R and H Z by Givens rotations, O(n²), instead
+/// of refactoring, O(n³). Storage is sized once per n: no allocation while n is unchanged.
+
+#include <Eigen/Core>
+
+namespace softinv::qp {
+
+class WorkingSetFactor {
+ public:
+  using Index = Eigen::Index;
+
+  /// Empty working set on n variables: Q = I, k = 0, and H Z = H.
+  /// @param[in] H  (n × n) the Hessian on the free variables; a zero one skips the H Z bookkeeping
+  void reset(const Eigen::MatrixXd& H, bool zero_hessian);
+
+  /// Appends the normal a (n) as column k. False (and nothing changes) when a lies in the span of the
+  /// working set to a relative tolerance: ‖Z(:)ᵀ a‖ ≤ dependence_tolerance × ‖a‖.
+  bool add(const Eigen::Ref<const Eigen::VectorXd>& a, double dependence_tolerance);
+  /// Appends the unit normal e_p (a bound of free variable p).
+  bool add_unit(Index p, double dependence_tolerance);
+  /// Removes column j (0 ≤ j < k); the columns after it move down by one.
+  /// @param[in] H  the Hessian given to reset() (for the column of H Z that the removal adds)
+  void remove(Index j, const Eigen::MatrixXd& H);
+
+  [[nodiscard]] Index n() const { return n_; }
+  [[nodiscard]] Index k() const { return k_; }
+  /// (n × (n − k)) null-space basis of the working set.
+  [[nodiscard]] auto Z() const { return Q_.block(0, k_, n_, n_ - k_); }
+  /// (n × k) range-space basis.
+  [[nodiscard]] auto Y() const { return Q_.block(0, 0, n_, k_); }
+  /// (n × (n − k)) the product H Z.
+  [[nodiscard]] auto HZ() const { return HQ_.block(0, k_, n_, n_ - k_); }
+  /// (k × k) the triangular factor.
+  [[nodiscard]] auto R() const { return R_.topLeftCorner(k_, k_).triangularView<Eigen::Upper>(); }
+
+  /// Multipliers mu (k) of A mu = v for v in the range of A: mu = R⁻¹ Yᵀ v. Uses the buffer tmp (n).
+  void range_solve(const Eigen::VectorXd& v, Eigen::VectorXd& tmp, Eigen::VectorXd& mu) const;
+  /// Least-norm dx (n) with Aᵀ dx = r (k): dx = Y R⁻ᵀ r. Overwrites r with R⁻ᵀ r.
+  void least_norm(Eigen::VectorXd& r, Eigen::VectorXd& dx) const;
+
+ private:
+  void rotate_columns(Index i, Index j, double c, double s, bool hessian_too);
+
+  Eigen::MatrixXd Q_, R_, HQ_;  ///< (n × n) each; HQ_ holds H Q only in its columns k..n−1
+  Eigen::VectorXd w_;           ///< (n) Qᵀ a of the column being added
+  Index n_ = 0, k_ = 0;
+  bool zero_hessian_ = false;
+};
+
+}  // namespace softinv::qp
