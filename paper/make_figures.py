@@ -1,14 +1,18 @@
 #!/usr/bin/env python3
 """Regenerates the paper's figures that are plots, from softinv's JSON and CSV outputs.
 
-  paper/make_figures.py --paper-out paper-out [--bench bench.json ...] [--out paper/figures]
+  paper/make_figures.py --paper-out paper-out [--bench bench.json ...] [--scaling-dir paper/scaling ...]
+                        [--runs runs/R ...] [--out paper/figures]
 
 Inputs: the output folder of `softinv paper` (table2.json, table1.json and one folder per run with
 summary.json and trajectory.csv), optional Google Benchmark JSON of bench_compliance / bench_gpu_compliance
-(scaling curves), and optional `softinv run ... --out DIR` folders with VTU frames (snapshots).
+(scaling curves), the output folders of paper/scaling.sh (scaling.csv; e.g. a CPU and a GPU one), and
+optional `softinv run ... --out DIR` folders with VTU frames (snapshots).
 Outputs PNG files: fig_table2.png (W and QP times beside the paper's), fig10_cup_com.png (the cup's centre of
-mass, target vs simulation), fig_scaling.png (time per phase against DoFs, log-log, one line per backend),
-snapshot_<robot>.png (the deformed surfaces).
+mass, target vs simulation), fig_scaling.png (bench_compliance: factorisation and W against DoFs, log-log,
+one line per backend), fig_scaling_phases.png (scaling.csv: factorisation, W, QPCC and full step against
+DoFs for the trunk + cup and the beam, log-log, one line per backend), snapshot_<robot>.png (the deformed
+surfaces).
 """
 import argparse
 import csv
@@ -18,6 +22,7 @@ import re
 import xml.etree.ElementTree as ET
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -107,31 +112,60 @@ def fig_scaling(bench_files, out):
     return True
 
 
-def fig_scaling_runs(scaling_dir, out):
-    """Time per phase against DoFs from the summary.json of each run under scaling_dir (paper/scaling.sh)."""
-    series = {}
-    for d in sorted(os.listdir(scaling_dir)):
-        path = os.path.join(scaling_dir, d, "summary.json")
+SCALING_PHASES = (("factorization", "factorisation"), ("compliance", "W = H A⁻¹ Hᵀ"), ("qpcc", "QPCC"),
+                  ("step", "full step"))
+SCALING_ROBOTS = {"trunk-cup": "trunk + cup", "fingers": "beam (fingers' bar)"}
+
+
+def read_scaling_rows(scaling_dirs):
+    """Rows of scaling.csv (paper/scaling.sh) from each folder; later folders win for the same run."""
+    rows = {}
+    for d in scaling_dirs:
+        path = os.path.join(d, "scaling.csv")
         if not os.path.exists(path):
             continue
-        s = json.load(open(path))
-        for phase in ("factorization", "compliance", "qpcc", "step"):
-            series.setdefault(phase, {}).setdefault(s["backend"], []).append((s["dofs"], s["phase_ms"][phase]))
-    if not series:
+        for r in csv.DictReader(open(path)):
+            if r["status"] == "ok" and r["step_ms"]:
+                rows[(r["robot"], r["backend"], int(r["size"]))] = r
+    return list(rows.values())
+
+
+def fig_scaling_runs(scaling_dirs, out):
+    """Median time of each phase against DoFs (log-log), one panel per robot and phase, one line per backend."""
+    rows = read_scaling_rows(scaling_dirs)
+    if not rows:
         return False
-    fig, axes = plt.subplots(1, len(series), figsize=(4.2 * len(series), 4), sharey=True)
-    for ax, (phase, by_backend) in zip(np.atleast_1d(axes), series.items()):
-        for backend, pts in sorted(by_backend.items()):
-            pts = sorted(pts)
-            ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=backend)
-        ax.set_title(phase)
-        ax.set_xlabel("DoFs (trunk + cup)")
-        ax.grid(which="both", alpha=0.3)
-    np.atleast_1d(axes)[0].set_ylabel("ms per step")
-    np.atleast_1d(axes)[0].legend(fontsize=8)
-    fig.suptitle("trunk-cup at 1-32x the paper's DoFs: time per phase")
+    robots = [r for r in SCALING_ROBOTS if any(x["robot"] == r for x in rows)]
+    robots += sorted({x["robot"] for x in rows} - set(robots))
+    backends = sorted({x["backend"] for x in rows}, key=lambda b: ("gpu" in b, b))
+    fig, axes = plt.subplots(len(robots), len(SCALING_PHASES), figsize=(4.0 * len(SCALING_PHASES), 3.6 * len(robots)),
+                             squeeze=False)
+    for i, robot in enumerate(robots):
+        for j, (phase, title) in enumerate(SCALING_PHASES):
+            ax = axes[i][j]
+            for k, backend in enumerate(backends):
+                pts = sorted((int(r["dofs"]), float(r[phase + "_ms"]), int(r["size"])) for r in rows
+                             if r["robot"] == robot and r["backend"] == backend)
+                if not pts:
+                    continue
+                ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", color=f"C{k}", label=backend)
+                if phase == "qpcc" and k == 0:  # the QPCC's cost follows the contacts, not the DoFs
+                    for r in rows:
+                        if r["robot"] == robot and r["backend"] == backend:
+                            ax.annotate(f"{float(r['contact_variables']):.0f} cv", (int(r["dofs"]), float(r["qpcc_ms"])),
+                                        textcoords="offset points", xytext=(3, -10), fontsize=7, color="0.3")
+            ax.set_title(f"{SCALING_ROBOTS.get(robot, robot)}: {title}", fontsize=10)
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            ax.grid(which="both", alpha=0.3)
+            if i == len(robots) - 1:
+                ax.set_xlabel("DoFs")
+            if j == 0:
+                ax.set_ylabel("ms per step (median)")
+        axes[i][0].legend(fontsize=8)
+    fig.suptitle("Scaling: median time per phase against DoFs, 1-16x (GPU: 32x) the paper's size; "
+                 "cv = contact variables (3 per contact)")
     fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    fig.savefig(out, dpi=110)
     plt.close(fig)
     return True
 
@@ -196,7 +230,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--paper-out", default="paper-out")
     ap.add_argument("--bench", nargs="*", default=[])
-    ap.add_argument("--scaling-dir", default="", help="output of paper/scaling.sh")
+    ap.add_argument("--scaling-dir", nargs="*", default=[], help="output folders of paper/scaling.sh (CPU, GPU, ...)")
     ap.add_argument("--runs", nargs="*", default=[], help="softinv run --out folders with VTU frames")
     ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
     args = ap.parse_args()
@@ -214,8 +248,8 @@ def main():
             break
     if args.bench and fig_scaling(args.bench, os.path.join(args.out, "fig_scaling.png")):
         made.append("fig_scaling.png")
-    if args.scaling_dir and fig_scaling_runs(args.scaling_dir, os.path.join(args.out, "fig_scaling_trunk_cup.png")):
-        made.append("fig_scaling_trunk_cup.png")
+    if args.scaling_dir and fig_scaling_runs(args.scaling_dir, os.path.join(args.out, "fig_scaling_phases.png")):
+        made.append("fig_scaling_phases.png")
     for run in args.runs:
         frames = last_frames(run)
         if frames:
