@@ -100,16 +100,29 @@ void ActiveSet::prepare() {
     ws_.free_vars.push_back(j);
   }
   const auto nf = static_cast<Index>(ws_.free_vars.size());
+  zero_hessian_ = n == 0 || p_.H.lpNorm<Eigen::Infinity>() == 0.0;
   ws_.HF.resize(nf, nf);
   ws_.CT.resize(nf, m);
   for (Index b = 0; b < nf; ++b) {
     const Index jb = ws_.free_vars[static_cast<std::size_t>(b)];
-    for (Index a = 0; a < nf; ++a) ws_.HF(a, b) = p_.H(ws_.free_vars[static_cast<std::size_t>(a)], jb);
+    if (!zero_hessian_) {
+      for (Index a = 0; a < nf; ++a) ws_.HF(a, b) = p_.H(ws_.free_vars[static_cast<std::size_t>(a)], jb);
+    }
     ws_.CT.row(b) = p_.C.col(jb).transpose();
   }
+  if (zero_hessian_) ws_.HF.setZero();
   ws_.row_scale.resize(m);
   for (Index i = 0; i < m; ++i) ws_.row_scale[i] = n ? p_.C.row(i).lpNorm<Eigen::Infinity>() : 0.0;
-  zero_hessian_ = n == 0 || p_.H.lpNorm<Eigen::Infinity>() == 0.0;
+  // The fixed variables' constant parts of the gradient on the free ones and of the row values.
+  ws_.g_fixed.resize(nf);
+  for (Index b = 0; b < nf; ++b) ws_.g_fixed[b] = p_.g[ws_.free_vars[static_cast<std::size_t>(b)]];
+  ws_.c_fixed.setZero(m);
+  for (Index j = 0; j < n; ++j) {
+    if (ws_.free_pos[static_cast<std::size_t>(j)] >= 0 || r_.x[j] == 0.0) continue;
+    ws_.c_fixed += r_.x[j] * p_.C.col(j);
+    if (zero_hessian_) continue;
+    for (Index b = 0; b < nf; ++b) ws_.g_fixed[b] += p_.H(ws_.free_vars[static_cast<std::size_t>(b)], j) * r_.x[j];
+  }
   ws_.factor.reset(ws_.HF, zero_hessian_);
   ws_.working.clear();
   ws_.ignored.assign(static_cast<std::size_t>(m + n), 0);
@@ -122,12 +135,13 @@ void ActiveSet::prepare() {
   }
 }
 
-/// The exact gradient H x + g (on the free variables) and the row values C x.
+/// The exact gradient H x + g on the free variables and the row values C x (uses tmp).
 void ActiveSet::refresh() {
-  ws_.grad.noalias() = p_.H * r_.x;
-  ws_.grad += p_.g;
-  for (std::size_t b = 0; b < ws_.free_vars.size(); ++b) ws_.grad_free[static_cast<Index>(b)] = ws_.grad[ws_.free_vars[b]];
-  ws_.cx.noalias() = p_.C * r_.x;
+  for (std::size_t b = 0; b < ws_.free_vars.size(); ++b) ws_.tmp[static_cast<Index>(b)] = r_.x[ws_.free_vars[b]];
+  ws_.grad_free = ws_.g_fixed;
+  if (!zero_hessian_) ws_.grad_free.noalias() += ws_.HF * ws_.tmp;
+  ws_.cx = ws_.c_fixed;
+  ws_.cx.noalias() += ws_.CT.transpose() * ws_.tmp;
 }
 
 void ActiveSet::set_tolerances() {
@@ -410,9 +424,14 @@ void ActiveSet::iterate(int max_iterations) {
   }
 }
 
-/// Phase-1 problem: variables (x, t), every finite row side relaxed by t ‖C_i‖∞, minimise t.
+/// Phase-1 problem at the start point x0 (clamped to its bounds; ws.main.cx = C x0): variables (x, t),
+/// minimise t over 0 ≤ t ≤ 1 with each row shifted by its violation v_i at x0, C_i x + t v_i within
+/// [c_lower, c_upper] (v_i > 0 below, < 0 above, 0 when satisfied). At t = 1 x0 is feasible and on every
+/// violated row, at t = 0 the problem is the original one; the constraints x0 is on stay a valid
+/// working set (equality rows stay equalities), so a warm start stays a warm start.
 void build_phase1(const Problem& p, Workspace& ws) {
   const Index n = p.H.rows(), m = p.C.rows();
+  const Buffers& b = ws.main;
   Problem& q = ws.phase1;
   q.H.setZero(n + 1, n + 1);
   q.g.setZero(n + 1);
@@ -420,65 +439,64 @@ void build_phase1(const Problem& p, Workspace& ws) {
   q.x_lower.resize(n + 1);
   q.x_upper.resize(n + 1);
   q.x_lower << p.x_lower, 0.0;
-  q.x_upper << p.x_upper, kInf;
-  q.C.setZero(2 * m, n + 1);
-  q.c_lower.setConstant(2 * m, -kInf);
-  q.c_upper.setConstant(2 * m, kInf);
+  q.x_upper << p.x_upper, 1.0;
+  q.C.resize(m, n + 1);
+  q.C.leftCols(n) = p.C;
+  q.c_lower = p.c_lower;
+  q.c_upper = p.c_upper;
   for (Index i = 0; i < m; ++i) {
-    const double s = ws.main.row_scale[i];
-    if (s == 0.0) continue;
-    if (std::isfinite(p.c_lower[i])) {
-      q.C.row(2 * i) << p.C.row(i), s;
-      q.c_lower[2 * i] = p.c_lower[i];
-    }
-    if (std::isfinite(p.c_upper[i])) {
-      q.C.row(2 * i + 1) << p.C.row(i), -s;
-      q.c_upper[2 * i + 1] = p.c_upper[i];
-    }
+    const double below = p.c_lower[i] - b.cx[i], above = b.cx[i] - p.c_upper[i];
+    q.C(i, n) = below > b.row_tol[i] ? below : (above > b.row_tol[i] ? -above : 0.0);
   }
 }
 
-/// Moves r.x to the least infeasible point (phase 1 solved) and leaves its working set, mapped back
-/// (relaxed row 2i: lower side of row i, 2i + 1: upper side), in ws.main.saved_rows/saved_bounds.
+/// Phase 1 from r.x (ws.main.cx = C r.x, tolerances set) with the preferred working set of the
+/// constraints r.x is on (ws.main.saved_rows/saved_bounds, phase 2's states). Moves r.x to the least
+/// infeasible point and leaves its working set in ws.main.saved_rows/saved_bounds.
 /// Returns solved, infeasible (inconsistent bounds, an unsatisfiable zero row), or a failure.
 Status phase1(const Problem& p, const Settings& s, Workspace& ws, Result& r, int max_iterations) {
   const Index n = p.H.rows(), m = p.C.rows();
+  Buffers& b = ws.main;
+  if (b.saved_bounds.size() != static_cast<std::size_t>(n)) b.saved_bounds.assign(static_cast<std::size_t>(n), Active::inactive);
+  if (b.saved_rows.size() != static_cast<std::size_t>(m)) b.saved_rows.assign(static_cast<std::size_t>(m), Active::inactive);
   for (Index j = 0; j < n; ++j) {
     if (p.x_lower[j] > p.x_upper[j]) return Status::infeasible;
-    r.x[j] = std::clamp(r.x[j], std::max(p.x_lower[j], -std::numeric_limits<double>::max()),
-                        std::min(p.x_upper[j], std::numeric_limits<double>::max()));
+    const double v = std::clamp(r.x[j], std::max(p.x_lower[j], -std::numeric_limits<double>::max()),
+                                std::min(p.x_upper[j], std::numeric_limits<double>::max()));
+    if (v != r.x[j]) b.saved_bounds[static_cast<std::size_t>(j)] = v == p.x_lower[j] ? Active::lower : Active::upper;
+    r.x[j] = v;
+  }
+  b.cx.noalias() = p.C * r.x;
+  for (Index i = 0; i < m; ++i) {
+    if (p.c_lower[i] > p.c_upper[i]) return Status::infeasible;
+    if (b.row_scale[i] == 0.0 && violation(b.cx[i], p.c_lower[i], p.c_upper[i]) > b.row_tol[i]) return Status::infeasible;
   }
   build_phase1(p, ws);
   Result& q = ws.phase1_result;
   q.x.resize(n + 1);
-  q.x.head(n) = r.x;
-  ws.main.cx.noalias() = p.C * r.x;
-  double t = 0;
-  for (Index i = 0; i < m; ++i) {
-    if (p.c_lower[i] > p.c_upper[i]) return Status::infeasible;
-    const double sc = ws.main.row_scale[i], v = violation(ws.main.cx[i], p.c_lower[i], p.c_upper[i]);
-    if (sc == 0.0 && v > ws.main.row_tol[i]) return Status::infeasible;
-    if (sc > 0.0) t = std::max(t, v / sc);
+  q.x << r.x, 1.0;
+  Buffers& b1 = ws.phase1_buffers;
+  b1.saved_rows = b.saved_rows;
+  for (Index i = 0; i < m; ++i) {  // every violated row starts on its shifted bound
+    const double t_coef = ws.phase1.C(i, n);
+    if (t_coef > 0) b1.saved_rows[static_cast<std::size_t>(i)] = Active::lower;
+    if (t_coef < 0) b1.saved_rows[static_cast<std::size_t>(i)] = Active::upper;
   }
-  q.x[n] = t;
+  b1.saved_bounds.assign(b.saved_bounds.begin(), b.saved_bounds.end());
+  b1.saved_bounds.push_back(Active::inactive);  // t starts at 1, its upper bound
   q.iterations = 0;
   q.status = Status::numerical_failure;
-  ActiveSet solver(ws.phase1, s, ws.phase1_buffers, q);
+  ActiveSet solver(ws.phase1, s, b1, q);
   solver.prepare();
   solver.refresh();
   solver.set_tolerances();
-  solver.build_working_set(false, false);
+  solver.build_working_set(true, true);
   solver.iterate(max_iterations);
   r.iterations += q.iterations;
   if (q.status != Status::solved) return q.status == Status::unbounded ? Status::numerical_failure : q.status;
   r.x = q.x.head(n);
-  ws.main.saved_rows.assign(static_cast<std::size_t>(m), Active::inactive);
-  for (Index i = 0; i < m; ++i) {
-    const auto si = static_cast<std::size_t>(i);
-    if (q.row_state[2 * si] != Active::inactive) ws.main.saved_rows[si] = Active::lower;
-    if (q.row_state[2 * si + 1] != Active::inactive) ws.main.saved_rows[si] = Active::upper;
-  }
-  ws.main.saved_bounds.assign(q.bound_state.begin(), q.bound_state.begin() + n);
+  b.saved_rows.assign(q.row_state.begin(), q.row_state.end());
+  b.saved_bounds.assign(q.bound_state.begin(), q.bound_state.begin() + n);
   return Status::solved;
 }
 
@@ -515,8 +533,15 @@ bool start(const Problem& problem, const Settings& settings, Workspace& ws, Resu
   solver.set_tolerances();
   ws.main.x0 = result.x;
   solver.build_working_set(warm, false);
-  if (solver.project_onto_working_set() && solver.feasible()) return true;
-  result.x = ws.main.x0;
+  const bool projected = solver.project_onto_working_set();
+  if (projected && solver.feasible()) return true;
+  if (!projected) {
+    result.x = ws.main.x0;
+    solver.refresh();
+  }
+  // Phase 1 keeps the constraints the (projected) point is on: the working set just built.
+  ws.main.saved_rows = result.row_state;
+  ws.main.saved_bounds = result.bound_state;
   const Status s1 = phase1(problem, settings, ws, result, max_it);
   if (s1 == Status::solved) {
     solver.prepare();

@@ -77,6 +77,7 @@ struct Buffers {
   Eigen::MatrixXd Hz;                 ///< (nf × nf) storage of the reduced Hessian Zᵀ H Z and its Cholesky
   Eigen::VectorXd grad, grad_free, cx, cp, row_scale, row_tol, bound_tol;  ///< (n), (nf), (m) ...
   Eigen::VectorXd gz, pz, pf, hp, tmp, mu, x0;                            ///< (nf) or (n)
+  Eigen::VectorXd g_fixed, c_fixed;   ///< (nf) g + H x of the fixed variables, (m) C x of the fixed variables
   std::vector<Eigen::Index> free_vars;   ///< (nf) the variables whose bounds differ
   std::vector<Eigen::Index> free_pos;    ///< (n) position among free_vars, or -1 for a fixed variable
   std::vector<Eigen::Index> working;     ///< the working set in factor column order: row i, or −1 − p for free variable p's bound

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include <Eigen/Jacobi>
+
 namespace softinv::qp {
 
 void WorkingSetFactor::reset(const Eigen::MatrixXd& H, bool zero_hessian) {
@@ -22,17 +24,10 @@ void WorkingSetFactor::reset(const Eigen::MatrixXd& H, bool zero_hessian) {
 }
 
 void WorkingSetFactor::rotate_columns(Index i, Index j, double c, double s, bool hessian_too) {
-  auto rotate = [&](Eigen::MatrixXd& M) {
-    double* a = M.col(i).data();
-    double* b = M.col(j).data();
-    for (Index r = 0; r < n_; ++r) {
-      const double u = a[r], v = b[r];
-      a[r] = c * u + s * v;
-      b[r] = -s * u + c * v;
-    }
-  };
-  rotate(Q_);
-  if (hessian_too && !zero_hessian_) rotate(HQ_);
+  // Columns (a, b) <- (c a + s b, -s a + c b): Eigen's rotation (c, -s) in its convention B J.
+  const Eigen::JacobiRotation<double> rot(c, -s);
+  Q_.applyOnTheRight(i, j, rot);
+  if (hessian_too && !zero_hessian_) HQ_.applyOnTheRight(i, j, rot);
 }
 
 bool WorkingSetFactor::add(const Eigen::Ref<const Eigen::VectorXd>& a, double dependence_tolerance) {
