@@ -14,6 +14,7 @@ extern "C" void openblas_set_num_threads(int num_threads);  // OpenBLAS's own AP
 
 #include "core/errors.hpp"
 #include "cpu/backend_checks.hpp"
+#include "cpu/serial_openmp_scope.hpp"
 #include "cpu/stopwatch.hpp"
 #include "cpu/supernodal_compliance.hpp"
 
@@ -152,7 +153,10 @@ void CholmodBackend::analyze(const SparseMatrix& A) {
   cholmod_free_factor(&L_, common_.get());
   factorized_ = false;
   cholmod_sparse view = sparse_view(A);
-  L_ = cholmod_analyze(&view, common_.get());
+  {
+    const SerialOpenMpScope serial;
+    L_ = cholmod_analyze(&view, common_.get());
+  }
   common_.check("cholmod_analyze");
   if (L_ == nullptr) throw NumericalError("cpu (CHOLMOD): cholmod_analyze returned no factor");
   n_ = A.rows();
@@ -182,7 +186,10 @@ void CholmodBackend::factorize(const SparseMatrix& A) {
   check_pattern(A);
   check_finite(A, "cpu factorize");
   cholmod_sparse view = sparse_view(A);
-  cholmod_factorize(&view, L_, common_.get());
+  {
+    const SerialOpenMpScope serial;  // CHOLMOD's own 4-thread regions (see serial_openmp_scope.hpp)
+    cholmod_factorize(&view, L_, common_.get());
+  }
   common_.check("cholmod_factorize");
   if (common_.get()->status == CHOLMOD_NOT_POSDEF) {
     const Index column = static_cast<const int*>(L_->Perm)[std::min<Index>(static_cast<Index>(L_->minor), n_ - 1)];
@@ -196,6 +203,7 @@ void CholmodBackend::factorize(const SparseMatrix& A) {
 void CholmodBackend::solve_a(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   SolveWorkspace& ws = workspace_;
   cholmod_dense bv = dense_view(const_cast<double*>(b.data()), n_, 1, n_);
+  const SerialOpenMpScope serial;
   cholmod_solve2(CHOLMOD_A, L_, &bv, nullptr, &ws.X, nullptr, &ws.Y, &ws.E, ws.common.get());
   ws.common.check("cholmod_solve2");
   x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(ws.X->x), n_);
