@@ -28,8 +28,9 @@ GaussSeidelStats gauss_seidel_contacts(const Problem& p, const Eigen::VectorXd& 
     double change = 0.0;
     for (Index i = 0; i < nc; ++i) {
       const Index r = c0 + 3 * i;
-      const Eigen::Vector3d delta = p.delta_free.segment<3>(r) + p.W.block(r, ne, 3, na) * lambda_a +
-                                    p.W.block(r, c0, 3, 3 * nc) * lambda_c;
+      // Fixed-height blocks: the 3-vector products need no heap temporary.
+      const Eigen::Vector3d delta = p.delta_free.segment<3>(r) + p.W.block<3, Eigen::Dynamic>(r, ne, 3, na) * lambda_a +
+                                    p.W.block<3, Eigen::Dynamic>(r, c0, 3, 3 * nc) * lambda_c;
       const Eigen::Vector3d old = lambda_c.segment<3>(3 * i);
       Eigen::Vector3d next = old - inverses[static_cast<std::size_t>(i)] * delta;
       const bool stick = next[0] > 0.0;

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,23 +16,50 @@
 namespace softinv::qpcc {
 namespace {
 
-/// A contact mode vector packed 64 contacts to a word: the key of the visited set.
-using ModeKey = std::vector<std::uint64_t>;
-using Visited = std::set<ModeKey>;
-
-ModeKey key_of(const std::vector<std::uint8_t>& sticking) {
-  ModeKey key((sticking.size() + 63) / 64, 0);
-  for (std::size_t i = 0; i < sticking.size(); ++i) {
-    if (sticking[i]) key[i / 64] |= std::uint64_t{1} << (i % 64);
+/// The contact modes already tried in this solve, each packed 64 contacts to a word, kept flat in the
+/// workspace (no allocation once its capacity is reached); a linear search, over at most the pivot
+/// limit's worth of modes.
+class Visited {
+ public:
+  Visited(Workspace& ws, std::size_t n_contacts) : keys_(ws.visited_modes), key_(ws.mode_key), words_((n_contacts + 63) / 64) {
+    keys_.clear();
+    key_.assign(words_, 0);
   }
-  return key;
-}
+  /// Whether the modes with contact i flipped (i < 0: no flip) were tried.
+  bool contains(const std::vector<std::uint8_t>& sticking, Index i) { return find(pack(sticking, i)); }
+  /// Records the modes with contact i flipped (i < 0: no flip); false if they were already recorded.
+  bool insert(const std::vector<std::uint8_t>& sticking, Index i) {
+    if (find(pack(sticking, i))) return false;
+    keys_.insert(keys_.end(), key_.begin(), key_.end());
+    return true;
+  }
 
-/// The modes with contact i flipped.
-std::vector<std::uint8_t> flipped(const std::vector<std::uint8_t>& sticking, Index i) {
-  std::vector<std::uint8_t> out = sticking;
-  out[static_cast<std::size_t>(i)] ^= 1;
-  return out;
+ private:
+  const std::vector<std::uint64_t>& pack(const std::vector<std::uint8_t>& sticking, Index flip) {
+    std::fill(key_.begin(), key_.end(), std::uint64_t{0});
+    for (std::size_t c = 0; c < sticking.size(); ++c) {
+      const bool bit = (sticking[c] != 0) != (static_cast<Index>(c) == flip);
+      if (bit) key_[c / 64] |= std::uint64_t{1} << (c % 64);
+    }
+    return key_;
+  }
+  bool find(const std::vector<std::uint64_t>& key) const {
+    for (std::size_t at = 0; words_ > 0 && at < keys_.size(); at += words_) {
+      if (std::equal(key.begin(), key.end(), keys_.begin() + static_cast<std::ptrdiff_t>(at))) return true;
+    }
+    return words_ == 0 && !keys_.empty();
+  }
+
+  std::vector<std::uint64_t>& keys_;
+  std::vector<std::uint64_t>& key_;
+  std::size_t words_;
+};
+
+/// Sets the piece's modes to the current ones with contact i flipped.
+void flip_contact(const Problem& p, Index i, Workspace& ws) {
+  ws.modes = ws.sticking;
+  ws.modes[static_cast<std::size_t>(i)] ^= 1;
+  set_contact_modes(p, ws.modes, ws);
 }
 
 /// The fixed actuation of the initialisation (Settings::initial_actuation).
@@ -59,11 +85,10 @@ void initialise(const Problem& p, const Settings& s, Workspace& ws, Result& resu
   initial_actuation(p, s, ws, warm);
   if (warm) ws.lambda_c = ws.previous_lambda.tail(3 * nc);
   else ws.lambda_c.setZero(3 * nc);
-  std::vector<std::uint8_t> modes;
-  const GaussSeidelStats gs = gauss_seidel_contacts(p, ws.actuation, ws.lambda_c, modes, s.gauss_seidel_sweeps,
+  const GaussSeidelStats gs = gauss_seidel_contacts(p, ws.actuation, ws.lambda_c, ws.modes, s.gauss_seidel_sweeps,
                                                     s.gauss_seidel_tolerance, ws.contact_inverse);
   result.gauss_seidel_sweeps = gs.sweeps;
-  set_contact_modes(p, modes, ws);
+  set_contact_modes(p, ws.modes, ws);
   ws.qp_result.x.resize(na + 3 * nc);
   ws.qp_result.x << ws.actuation, ws.lambda_c;
   if (warm) {
@@ -101,14 +126,14 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
 }
 
 /// When the total normal force row is violated: the unvisited inactive contact of smallest gap δn.
-Index closest_inactive_contact(const Problem& p, const Workspace& ws, const Visited& visited) {
+Index closest_inactive_contact(const Problem& p, const Workspace& ws, Visited& visited) {
   const Index na = p.n_actuators;
   const Eigen::VectorXd& x = ws.qp_result.x;
   if (!(ws.qp.C.row(na).dot(x) < ws.qp.c_lower[na])) return -1;
   Index best = -1;
   double gap = std::numeric_limits<double>::infinity();
   for (Index i = 0; i < p.n_contacts; ++i) {
-    if (ws.sticking[static_cast<std::size_t>(i)] || visited.count(key_of(flipped(ws.sticking, i)))) continue;
+    if (ws.sticking[static_cast<std::size_t>(i)] || visited.contains(ws.sticking, i)) continue;
     const Index row = na + 1 + 3 * i;
     const double g = ws.qp.C.row(row).dot(x) - ws.qp.c_lower[row];
     if (g < gap) gap = g, best = i;
@@ -119,13 +144,13 @@ Index closest_inactive_contact(const Problem& p, const Workspace& ws, const Visi
 /// The contact whose mode is most violated at the least infeasible point of a failed piece: an inactive
 /// one with δn < 0 or a sticking one with δ ≠ 0 or λn < 0; else, if Σ λn is short, the closest inactive
 /// contact; -1 if none.
-Index most_violated_contact(const Problem& p, const Workspace& ws, const Visited& visited) {
+Index most_violated_contact(const Problem& p, const Workspace& ws, Visited& visited) {
   const Index na = p.n_actuators;
   const Eigen::VectorXd& x = ws.qp_result.x;
   Index best = -1;
   double worst = 0.0;
   for (Index i = 0; i < p.n_contacts; ++i) {
-    if (visited.count(key_of(flipped(ws.sticking, i)))) continue;
+    if (visited.contains(ws.sticking, i)) continue;
     double v = 0.0;
     for (Index k = 0; k < 3; ++k) {
       const Index row = na + 1 + 3 * i + k;
@@ -143,14 +168,14 @@ Index most_violated_contact(const Problem& p, const Workspace& ws, const Visited
 /// flipped (to modes not yet tried, at most max_pivots times), then displacement bounds are released if
 /// that is allowed.
 qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
-  Visited visited{key_of(ws.sticking)};
+  Visited visited(ws, ws.sticking.size());
+  visited.insert(ws.sticking, -1);
   qp::Status st = solve_piece(p, s, ws, result, true, false);
   for (int k = 0; k < s.max_pivots && st == qp::Status::infeasible; ++k) {
     const Index i = most_violated_contact(p, ws, visited);
     if (i < 0) break;
-    const std::vector<std::uint8_t> modes = flipped(ws.sticking, i);
-    visited.insert(key_of(modes));
-    set_contact_modes(p, modes, ws);
+    visited.insert(ws.sticking, i);
+    flip_contact(p, i, ws);
     st = solve_piece(p, s, ws, result, true, false);
   }
   if (st == qp::Status::infeasible) st = solve_piece(p, s, ws, result, true, true);
@@ -159,8 +184,9 @@ qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Resul
 
 /// Pivots until no candidate improves f or the limit is reached.
 Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
-  Visited visited{key_of(ws.sticking)};
-  std::vector<std::pair<double, Index>> candidates;
+  Visited visited(ws, ws.sticking.size());
+  visited.insert(ws.sticking, -1);
+  auto& candidates = ws.candidates;
   double best = piece_objective(ws);
   const double ftol = s.improvement_tolerance * std::max({ws.objective_constant, std::abs(best),
                                                           std::numeric_limits<double>::min()});
@@ -168,12 +194,11 @@ Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result)
     collect_candidates(p, s, ws, candidates);
     bool improved = false;
     for (const auto& [dual, i] : candidates) {
-      const std::vector<std::uint8_t> modes = flipped(ws.sticking, i);
-      if (!visited.insert(key_of(modes)).second) continue;
+      if (!visited.insert(ws.sticking, i)) continue;
       if (result.pivots >= s.max_pivots) return Status::local_optimum_at_pivot_limit;
       ws.qp_saved = ws.qp_result;
-      const std::vector<std::uint8_t> kept = ws.sticking;
-      set_contact_modes(p, modes, ws);
+      ws.kept_modes = ws.sticking;
+      flip_contact(p, i, ws);
       const qp::Status st = solve_piece(p, s, ws, result, true, false);
       if (st == qp::Status::solved && piece_objective(ws) < best - ftol) {
         best = piece_objective(ws);
@@ -182,7 +207,7 @@ Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result)
         break;
       }
       ws.qp_result = ws.qp_saved;
-      set_contact_modes(p, kept, ws);
+      set_contact_modes(p, ws.kept_modes, ws);
     }
     if (!improved) return Status::solved;
   }
@@ -194,6 +219,9 @@ void PivotingSolver::solve(const Problem& problem, const Settings& settings, Wor
   const auto start = std::chrono::steady_clock::now();
   reset_result(result);
   prepare_pieces(problem, ws);
+  const auto nc = static_cast<std::size_t>(problem.n_contacts);
+  ws.candidates.reserve(nc);  // capacities for every later solve of this size: no allocation then
+  ws.visited_modes.reserve((static_cast<std::size_t>(std::max(settings.max_pivots, 0)) + 2) * ((nc + 63) / 64));
   initialise(problem, settings, ws, result);
   const qp::Status first = first_piece(problem, settings, ws, result);
   result.status = first == qp::Status::solved ? pivot(problem, settings, ws, result) : status_of(first);

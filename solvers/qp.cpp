@@ -571,6 +571,9 @@ void solve(const Problem& problem, const Settings& settings, Workspace& workspac
   result.iterations = 0;
   result.status = Status::numerical_failure;
   Buffers& b = workspace.main;
+  b.saved_rows.reserve(static_cast<std::size_t>(m));  // capacities for every later solve of this size
+  b.saved_bounds.reserve(static_cast<std::size_t>(n));
+  workspace.phase1_buffers.saved_bounds.reserve(static_cast<std::size_t>(n + 1));
   if (warm_start && static_cast<Index>(result.row_state.size()) == m) b.saved_rows = result.row_state;
   else b.saved_rows.clear();
   if (warm_start && static_cast<Index>(result.bound_state.size()) == n) b.saved_bounds = result.bound_state;

@@ -146,6 +146,7 @@ ProblemFile problem_from_json(const json& j, const std::string& source) {
     p.actuators.push_back(read_actuator(rd, acts[a], "actuators[" + std::to_string(a) + "]"));
   }
   p.energy_weight = rd.number(rd.at("energy_weight"), "energy_weight");
+  p.scale_energy_weight = false;  // a file stores ε as used
   p.min_total_normal_force = rd.number_or_null(rd.at("min_total_normal_force"), "min_total_normal_force");
   try {
     validate(p);
@@ -187,7 +188,7 @@ json problem_to_json(const Problem& p, const std::optional<WarmStart>& warm_star
                     {"disp_min", number_or_null(l.disp_min)}, {"disp_max", number_or_null(l.disp_max)}});
   }
   j["actuators"] = acts;
-  j["energy_weight"] = p.energy_weight;
+  j["energy_weight"] = effective_energy_weight(p);  // ε as used: replaying the file solves the same QPCC
   j["min_total_normal_force"] = number_or_null(p.min_total_normal_force);
   if (warm_start) j["warm_start"] = {{"lambda", vector_json(warm_start->lambda)}, {"sticking", sticking_json(warm_start->sticking)}};
   return j;

@@ -32,7 +32,8 @@ ProblemFile problem_from_json(const nlohmann::json& j, const std::string& source
 /// Reads and parses a file. Throws ParseError (unreadable file, malformed JSON with its byte offset, bad field).
 ProblemFile read_problem_file(const std::string& path);
 
-/// The `softinv-qpcc-1` object of a problem (energy_weight is ε as stored, never rescaled).
+/// The `softinv-qpcc-1` object of a problem. energy_weight is ε as used (the effective ε of a problem
+/// that scales it), so that the file, read back with scaling off, is the same QPCC.
 nlohmann::json problem_to_json(const Problem& problem, const std::optional<WarmStart>& warm_start = std::nullopt);
 /// Writes the problem; throws Error if the file cannot be written.
 void write_problem_file(const std::string& path, const Problem& problem,

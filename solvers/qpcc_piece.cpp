@@ -21,19 +21,17 @@ const ActuatorLimits& limits_of(const Problem& p, Index a) {
 void build_objective(const Problem& p, Workspace& ws) {
   const Index ne = p.n_effector_rows, na = p.n_actuators, n = p.n_variables();
   const auto E = p.W.block(0, ne, ne, n);
-  const Eigen::VectorXd w = p.effector_weights.size() ? p.effector_weights : Eigen::VectorXd::Ones(ne);
+  if (p.effector_weights.size()) ws.weights = p.effector_weights;
+  else ws.weights.setOnes(ne);
   const auto de = p.delta_free.head(ne);
-  ws.qp.H.noalias() = E.transpose() * w.asDiagonal() * E;
-  ws.qp.g.noalias() = E.transpose() * w.cwiseProduct(de);
-  ws.objective_constant = 0.5 * de.dot(w.cwiseProduct(de));
-  double eps = p.energy_weight;
-  const auto Waa = p.W.block(ne, ne, na, na);
-  if (p.scale_energy_weight && na > 0 && n > 0) {
-    const double waa = Waa.lpNorm<Eigen::Infinity>();
-    if (waa > 0) eps *= ws.qp.H.lpNorm<Eigen::Infinity>() / waa;
-  }
-  ws.effective_energy_weight = eps;
-  ws.qp.H.topLeftCorner(na, na) += eps * Waa;
+  ws.weighted_E = ws.weights.asDiagonal() * E;
+  ws.qp.H.resize(n, n);
+  ws.qp.H.noalias() = E.transpose() * ws.weighted_E;
+  ws.qp.g.resize(n);
+  ws.qp.g.noalias() = ws.weighted_E.transpose() * de;
+  ws.objective_constant = 0.5 * de.dot(ws.weights.cwiseProduct(de));
+  ws.effective_energy_weight = effective_energy_weight(p, ws.qp.H);
+  ws.qp.H.topLeftCorner(na, na) += ws.effective_energy_weight * p.W.block(ne, ne, na, na);
 }
 
 /// Rows: actuator displacements, Σ λn, contact (n, t1, t2); actuator force bounds.

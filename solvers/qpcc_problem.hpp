@@ -39,15 +39,24 @@ struct Problem {
   Eigen::VectorXd effector_weights;  ///< (ne) w_i ≥ 0; empty means all 1
   std::vector<ActuatorLimits> actuators;  ///< (na) limits; empty means none
   double energy_weight = 0.0;        ///< ε ≥ 0 of the mechanical-work term ½ ε λaᵀ Waa λa
-  /// Use ε ‖Q‖∞ / ‖Waa‖∞ instead of ε, Q = W_{e,x}ᵀ diag(w) W_{e,x} (the reference implementation's scaling)
-  bool scale_energy_weight = false;
+  /// Use ε ‖Q‖∞ / ‖Waa‖∞ instead of ε, Q = W_{e,x}ᵀ diag(w) W_{e,x} (the reference implementation's scaling,
+  /// see solvers/README.md); the default, as core::ControlSettings. A problem read from a file has it off.
+  bool scale_energy_weight = true;
   std::optional<double> min_total_normal_force;  ///< Σ λn ≥ this (force units), or none
 
   [[nodiscard]] Index size() const { return n_effector_rows + n_actuators + 3 * n_contacts; }
   [[nodiscard]] Index n_variables() const { return n_actuators + 3 * n_contacts; }
 };
 
-/// Checks sizes and values; throws InvalidArgument naming the field ("expected X, got Y").
+/// Checks sizes and values; throws InvalidArgument naming the field ("expected X, got Y"). Allocates
+/// nothing when the problem is valid.
 void validate(const Problem& problem);
+
+/// ε as used: energy_weight, times ‖Q‖∞ / ‖Waa‖∞ when scale_energy_weight (norms: the largest entry
+/// magnitude; unscaled when Waa is zero or there are no actuators).
+/// @param[in] Q  ((na + 3 nc) × (na + 3 nc)) W_{e,x}ᵀ diag(w) W_{e,x}, mm²/mN²
+double effective_energy_weight(const Problem& problem, const Eigen::MatrixXd& Q);
+/// The same, forming Q (allocates): for dumps, which store ε as used.
+double effective_energy_weight(const Problem& problem);
 
 }  // namespace softinv::qpcc

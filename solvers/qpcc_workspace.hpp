@@ -4,6 +4,7 @@
 /// of the next time step).
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,6 +28,11 @@ struct Workspace {
   Eigen::VectorXd actuation;              ///< (na) the initialisation's fixed actuation (held forces)
   Eigen::VectorXd lambda_c;               ///< (3 nc) Gauss-Seidel iterate
   std::vector<Eigen::Matrix3d> contact_inverse;  ///< (nc) pseudo-inverses of the 3 × 3 W_ii blocks
+  Eigen::VectorXd weights;                ///< (ne) effector weights as used
+  Eigen::MatrixXd weighted_E;             ///< (ne × (na + 3 nc)) diag(w) W_{e,x}
+  std::vector<std::uint8_t> modes, kept_modes;  ///< (nc) modes being tried, modes kept while one is tried
+  std::vector<std::pair<double, Eigen::Index>> candidates;  ///< pivot candidates (dual, contact)
+  std::vector<std::uint64_t> visited_modes, mode_key;       ///< modes tried (packed), one packed key
 
   // The previous solve, reused when the next problem has the same sizes.
   bool has_previous = false;

@@ -126,6 +126,7 @@ TEST(QpccDegenerate, IndefiniteHessianGivesStatus) {
   p.W = Eigen::Matrix2d(Eigen::Vector2d(1.0, -1.0).asDiagonal());  // Waa < 0: not a compliance
   p.delta_free = Eigen::Vector2d(1.0, 0.0);
   p.energy_weight = 1.0;
+  p.scale_energy_weight = false;  // ε = 1 as given (scaled by ‖Q‖∞ = 0 it would vanish)
   const Result r = solve(p);
   EXPECT_EQ(r.status, Status::indefinite);
   EXPECT_TRUE(r.lambda.allFinite());
