@@ -14,6 +14,7 @@ extern "C" void openblas_set_num_threads(int num_threads);  // OpenBLAS's own AP
 
 #include "core/errors.hpp"
 #include "cpu/backend_checks.hpp"
+#include "cpu/permuted_lower_triangle.hpp"
 #include "cpu/serial_openmp_scope.hpp"
 #include "cpu/stopwatch.hpp"
 #include "cpu/supernodal_compliance.hpp"
@@ -140,6 +141,7 @@ class CholmodBackend final : public ComplianceBackend {
   Common common_;
   SolveWorkspace workspace_;  // of the single-vector solves
   SupernodalCompliance compliance_;
+  PermutedLowerTriangle lower_;  // tril(P A Pᵀ), refilled every step
   cholmod_factor* L_ = nullptr;
   Index n_ = 0;
   std::vector<int> outer_, inner_;  // the analysed pattern
@@ -162,6 +164,7 @@ void CholmodBackend::analyze(const SparseMatrix& A) {
   n_ = A.rows();
   outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + n_ + 1);
   inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+  lower_.analyze(A, static_cast<const int*>(L_->Perm));
   compliance_.analyze(*L_);
   timings_.analyze_ms = clock.ms();
 }
@@ -185,12 +188,13 @@ void CholmodBackend::factorize(const SparseMatrix& A) {
   factorized_ = false;
   check_pattern(A);
   check_finite(A, "cpu factorize");
-  cholmod_sparse view = sparse_view(A);
+  lower_.gather(A);
+  double no_shift[2] = {0.0, 0.0};
   {
     const SerialOpenMpScope serial;  // CHOLMOD's own 4-thread regions (see serial_openmp_scope.hpp)
-    cholmod_factorize(&view, L_, common_.get());
+    cholmod_super_numeric(lower_.get(), nullptr, no_shift, L_, common_.get());
   }
-  common_.check("cholmod_factorize");
+  common_.check("cholmod_super_numeric");
   if (common_.get()->status == CHOLMOD_NOT_POSDEF) {
     const Index column = static_cast<const int*>(L_->Perm)[std::min<Index>(static_cast<Index>(L_->minor), n_ - 1)];
     throw NumericalError("cpu factorize: A is not positive definite (CHOLMOD stopped at column " +
