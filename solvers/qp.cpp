@@ -68,6 +68,10 @@ class ActiveSet {
 
  private:
   [[nodiscard]] bool is_row(Index entry) const { return entry >= 0; }
+  /// The used parts of the buffers, stored at capacity n: H and C on the free variables, the gradient.
+  auto HF() { return ws_.HF.topLeftCorner(nf_, nf_); }
+  auto CT() { return ws_.CT.topRows(nf_); }
+  auto grad_free() { return ws_.grad_free.head(nf_); }
   [[nodiscard]] Index var_of(Index entry) const { return ws_.free_vars[static_cast<std::size_t>(-1 - entry)]; }
   bool add_row(Index i, Active state);
   bool add_bound(Index p, Active state);
@@ -84,6 +88,7 @@ class ActiveSet {
   Result& r_;
   double dual_tol_ = 0, curvature_tol_ = 0;
   bool ray_ = false, zero_hessian_ = false;
+  Index nf_ = 0;  ///< free variables
 };
 
 /// Free variables, H and C on them, row scales, the empty working set; fixed variables set to their value.
@@ -101,8 +106,14 @@ void ActiveSet::prepare() {
   }
   const auto nf = static_cast<Index>(ws_.free_vars.size());
   zero_hessian_ = n == 0 || p_.H.lpNorm<Eigen::Infinity>() == 0.0;
-  ws_.HF.resize(nf, nf);
-  ws_.CT.resize(nf, m);
+  nf_ = nf;
+  // Storage at the capacity n (the free count changes with the contact modes): no allocation then.
+  if (ws_.HF.rows() != n) ws_.HF.resize(n, n);
+  if (ws_.CT.rows() != n || ws_.CT.cols() != m) ws_.CT.resize(n, m);
+  if (ws_.Hz.rows() != n) ws_.Hz.resize(n, n);
+  for (auto* v : {&ws_.grad_free, &ws_.gz, &ws_.pz, &ws_.pf, &ws_.hp, &ws_.tmp, &ws_.mu, &ws_.g_fixed}) {
+    if (v->size() != n) v->resize(n);
+  }
   for (Index b = 0; b < nf; ++b) {
     const Index jb = ws_.free_vars[static_cast<std::size_t>(b)];
     if (!zero_hessian_) {
@@ -110,11 +121,10 @@ void ActiveSet::prepare() {
     }
     ws_.CT.row(b) = p_.C.col(jb).transpose();
   }
-  if (zero_hessian_) ws_.HF.setZero();
+  if (zero_hessian_) HF().setZero();
   ws_.row_scale.resize(m);
   for (Index i = 0; i < m; ++i) ws_.row_scale[i] = n ? p_.C.row(i).lpNorm<Eigen::Infinity>() : 0.0;
   // The fixed variables' constant parts of the gradient on the free ones and of the row values.
-  ws_.g_fixed.resize(nf);
   for (Index b = 0; b < nf; ++b) ws_.g_fixed[b] = p_.g[ws_.free_vars[static_cast<std::size_t>(b)]];
   ws_.c_fixed.setZero(m);
   for (Index j = 0; j < n; ++j) {
@@ -123,11 +133,9 @@ void ActiveSet::prepare() {
     if (zero_hessian_) continue;
     for (Index b = 0; b < nf; ++b) ws_.g_fixed[b] += p_.H(ws_.free_vars[static_cast<std::size_t>(b)], j) * r_.x[j];
   }
-  ws_.factor.reset(ws_.HF, zero_hessian_);
+  ws_.factor.reset(HF(), zero_hessian_, n);
   ws_.working.clear();
   ws_.ignored.assign(static_cast<std::size_t>(m + n), 0);
-  for (auto* v : {&ws_.grad_free, &ws_.gz, &ws_.pz, &ws_.pf, &ws_.hp, &ws_.tmp, &ws_.mu}) v->resize(nf);
-  ws_.Hz.resize(nf, nf);
   r_.row_state.assign(static_cast<std::size_t>(m), Active::inactive);
   r_.bound_state.assign(static_cast<std::size_t>(n), Active::inactive);
   for (Index j = 0; j < n; ++j) {
@@ -138,10 +146,10 @@ void ActiveSet::prepare() {
 /// The exact gradient H x + g on the free variables and the row values C x (uses tmp).
 void ActiveSet::refresh() {
   for (std::size_t b = 0; b < ws_.free_vars.size(); ++b) ws_.tmp[static_cast<Index>(b)] = r_.x[ws_.free_vars[b]];
-  ws_.grad_free = ws_.g_fixed;
-  if (!zero_hessian_) ws_.grad_free.noalias() += ws_.HF * ws_.tmp;
+  grad_free() = ws_.g_fixed.head(nf_);
+  if (!zero_hessian_) grad_free().noalias() += HF() * ws_.tmp.head(nf_);
   ws_.cx = ws_.c_fixed;
-  ws_.cx.noalias() += ws_.CT.transpose() * ws_.tmp;
+  ws_.cx.noalias() += CT().transpose() * ws_.tmp.head(nf_);
 }
 
 void ActiveSet::set_tolerances() {
@@ -176,7 +184,7 @@ bool ActiveSet::feasible() const {
 }
 
 bool ActiveSet::add_row(Index i, Active state) {
-  if (!ws_.factor.add(ws_.CT.col(i), kDependenceEps)) return false;
+  if (!ws_.factor.add(CT().col(i), kDependenceEps)) return false;
   ws_.working.push_back(i);
   r_.row_state[static_cast<std::size_t>(i)] = state;
   return true;
@@ -294,22 +302,22 @@ bool ActiveSet::compute_step() {
     ray_ = rv.lpNorm<Eigen::Infinity>() > dual_tol_;
     pz = eig.eigenvectors() * (ray_ ? rv : pv);
   }
-  ws_.pf.noalias() = ws_.factor.Z() * pz;
-  if (zero_hessian_) ws_.hp.setZero();
-  else ws_.hp.noalias() = ws_.factor.HZ() * pz;
+  ws_.pf.head(nf_).noalias() = ws_.factor.Z() * pz;
+  if (zero_hessian_) ws_.hp.head(nf_).setZero();
+  else ws_.hp.head(nf_).noalias() = ws_.factor.HZ() * pz;
   return true;
 }
 
 void ActiveSet::move(double alpha) {
   for (std::size_t b = 0; b < ws_.free_vars.size(); ++b) r_.x[ws_.free_vars[b]] += alpha * ws_.pf[static_cast<Index>(b)];
-  ws_.grad_free += alpha * ws_.hp;
+  grad_free() += alpha * ws_.hp.head(nf_);
   ws_.cx += alpha * ws_.cp;
 }
 
 /// Ratio test along pf, the move, and the blocking bound or row added to the working set (or marked
 /// ignored when it turns out dependent on it).
 void ActiveSet::take_step() {
-  const VectorXd& p = ws_.pf;
+  const auto p = ws_.pf.head(nf_);
   const Index m = p_.C.rows();
   const double pn = p.size() ? p.lpNorm<Eigen::Infinity>() : 0.0;
   double alpha = ray_ ? kInf : 1.0;
@@ -331,7 +339,7 @@ void ActiveSet::take_step() {
     if (r_.bound_state[static_cast<std::size_t>(j)] != Active::inactive || ws_.ignored[static_cast<std::size_t>(m + j)]) continue;
     consider(r_.x[j], p[static_cast<Index>(b)], p_.x_lower[j], p_.x_upper[j], 1.0, -1 - static_cast<Index>(b));
   }
-  ws_.cp.noalias() = ws_.CT.transpose() * p;
+  ws_.cp.noalias() = CT().transpose() * p;
   for (Index i = 0; i < m; ++i) {
     if (r_.row_state[static_cast<std::size_t>(i)] != Active::inactive || ws_.ignored[static_cast<std::size_t>(i)]) continue;
     consider(ws_.cx[i], ws_.cp[i], p_.c_lower[i], p_.c_upper[i], ws_.row_scale[i], i);
@@ -356,7 +364,7 @@ bool ActiveSet::drop_violated_multiplier() {
   const Index k = ws_.factor.k();
   r_.y.setZero(p_.C.rows());
   r_.z.setZero(p_.H.rows());
-  ws_.factor.range_solve(ws_.grad_free, ws_.tmp, ws_.mu);
+  ws_.factor.range_solve(grad_free(), ws_.tmp, ws_.mu);
   double worst = dual_tol_;
   Index drop = -1;
   for (Index c = 0; c < k; ++c) {
@@ -379,7 +387,7 @@ bool ActiveSet::drop_violated_multiplier() {
   const Index e = ws_.working[static_cast<std::size_t>(drop)];
   (is_row(e) ? r_.row_state[static_cast<std::size_t>(e)] : r_.bound_state[static_cast<std::size_t>(var_of(e))]) =
       Active::inactive;
-  ws_.factor.remove(drop, ws_.HF);
+  ws_.factor.remove(drop, HF());
   ws_.working.erase(ws_.working.begin() + drop);
   std::fill(ws_.ignored.begin(), ws_.ignored.end(), std::uint8_t{0});
   return true;
@@ -393,12 +401,12 @@ void ActiveSet::iterate(int max_iterations) {
       return;
     }
     if (it % kRefreshPeriod == 0 && !fresh) refresh(), fresh = true;
-    if (!ws_.grad_free.allFinite() || !r_.x.allFinite()) {
+    if (!grad_free().allFinite() || !r_.x.allFinite()) {
       r_.status = Status::numerical_failure;
       return;
     }
     const Index nz = ws_.factor.n() - ws_.factor.k();
-    ws_.gz.head(nz).noalias() = ws_.factor.Z().transpose() * ws_.grad_free;
+    ws_.gz.head(nz).noalias() = ws_.factor.Z().transpose() * grad_free();
     const bool stationary = nz == 0 || ws_.gz.head(nz).lpNorm<Eigen::Infinity>() <= dual_tol_;
     if (!stationary) {
       if (!compute_step()) {

@@ -10,31 +10,38 @@
 
 namespace softinv::qp {
 
-void WorkingSetFactor::reset(const Eigen::MatrixXd& H, bool zero_hessian) {
+void WorkingSetFactor::reset(const Eigen::Ref<const Eigen::MatrixXd>& H, bool zero_hessian, Index capacity) {
   n_ = H.rows();
   k_ = 0;
   zero_hessian_ = zero_hessian;
-  Q_.resize(n_, n_);  // no reallocation when n is unchanged
-  Q_.setIdentity();
-  R_.resize(n_, n_);
-  w_.resize(n_);
-  HQ_.resize(n_, n_);
-  if (zero_hessian_) HQ_.setZero();
-  else HQ_ = H;  // H Q with Q = I
+  if (Q_.rows() != capacity) {
+    Q_.resize(capacity, capacity);
+    R_.resize(capacity, capacity);
+    HQ_.resize(capacity, capacity);
+    w_.resize(capacity);
+  }
+  Q_.topLeftCorner(n_, n_).setIdentity();
+  if (zero_hessian_) HQ_.topLeftCorner(n_, n_).setZero();
+  else HQ_.topLeftCorner(n_, n_) = H;  // H Q with Q = I
 }
 
 void WorkingSetFactor::rotate_columns(Index i, Index j, double c, double s, bool hessian_too) {
   // Columns (a, b) <- (c a + s b, -s a + c b): Eigen's rotation (c, -s) in its convention B J.
   const Eigen::JacobiRotation<double> rot(c, -s);
-  Q_.applyOnTheRight(i, j, rot);
-  if (hessian_too && !zero_hessian_) HQ_.applyOnTheRight(i, j, rot);
+  auto Q = Q_.topLeftCorner(n_, n_);
+  Q.applyOnTheRight(i, j, rot);
+  if (hessian_too && !zero_hessian_) {
+    auto HQ = HQ_.topLeftCorner(n_, n_);
+    HQ.applyOnTheRight(i, j, rot);
+  }
 }
 
 bool WorkingSetFactor::add(const Eigen::Ref<const Eigen::VectorXd>& a, double dependence_tolerance) {
   if (k_ >= n_) return false;
-  w_.noalias() = Q_.transpose() * a;
+  auto w = w_.head(n_);
+  w.noalias() = Q_.topLeftCorner(n_, n_).transpose() * a;
   const double norm_a = a.norm();
-  if (norm_a == 0.0 || w_.tail(n_ - k_).norm() <= dependence_tolerance * norm_a) return false;
+  if (norm_a == 0.0 || w.tail(n_ - k_).norm() <= dependence_tolerance * norm_a) return false;
   for (Index i = n_ - 1; i > k_; --i) {
     if (w_[i] == 0.0) continue;  // unit normals and sparse rows: most rotations are identities
     const double r = std::hypot(w_[i - 1], w_[i]);
@@ -49,8 +56,9 @@ bool WorkingSetFactor::add(const Eigen::Ref<const Eigen::VectorXd>& a, double de
 }
 
 bool WorkingSetFactor::add_unit(Index p, double dependence_tolerance) {
-  w_ = Q_.row(p).transpose();
-  if (k_ >= n_ || w_.tail(n_ - k_).norm() <= dependence_tolerance) return false;
+  if (k_ >= n_) return false;
+  w_.head(n_) = Q_.row(p).head(n_).transpose();
+  if (w_.segment(k_, n_ - k_).norm() <= dependence_tolerance) return false;
   for (Index i = n_ - 1; i > k_; --i) {
     if (w_[i] == 0.0) continue;
     const double r = std::hypot(w_[i - 1], w_[i]);
@@ -64,7 +72,7 @@ bool WorkingSetFactor::add_unit(Index p, double dependence_tolerance) {
   return true;
 }
 
-void WorkingSetFactor::remove(Index j, const Eigen::MatrixXd& H) {
+void WorkingSetFactor::remove(Index j, const Eigen::Ref<const Eigen::MatrixXd>& H) {
   for (Index c = j; c + 1 < k_; ++c) R_.col(c).head(c + 2) = R_.col(c + 1).head(c + 2);
   for (Index i = j; i + 1 < k_; ++i) {
     const double a = R_(i, i), b = R_(i + 1, i);
@@ -80,10 +88,11 @@ void WorkingSetFactor::remove(Index j, const Eigen::MatrixXd& H) {
     rotate_columns(i, i + 1, c, s, false);  // range columns: H Z is not affected
   }
   --k_;
-  if (!zero_hessian_) HQ_.col(k_).noalias() = H * Q_.col(k_);  // the column that joins Z
+  if (!zero_hessian_) HQ_.col(k_).head(n_).noalias() = H * Q_.col(k_).head(n_);  // the column that joins Z
 }
 
-void WorkingSetFactor::range_solve(const Eigen::VectorXd& v, Eigen::VectorXd& tmp, Eigen::VectorXd& mu) const {
+void WorkingSetFactor::range_solve(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::VectorXd& tmp,
+                                   Eigen::VectorXd& mu) const {
   tmp.head(k_).noalias() = Y().transpose() * v;
   mu.head(k_) = tmp.head(k_);
   R().solveInPlace(mu.head(k_));
@@ -91,7 +100,7 @@ void WorkingSetFactor::range_solve(const Eigen::VectorXd& v, Eigen::VectorXd& tm
 
 void WorkingSetFactor::least_norm(Eigen::VectorXd& r, Eigen::VectorXd& dx) const {
   R_.topLeftCorner(k_, k_).transpose().triangularView<Eigen::Lower>().solveInPlace(r.head(k_));
-  dx.noalias() = Y() * r.head(k_);
+  dx.head(n_).noalias() = Y() * r.head(k_);
 }
 
 }  // namespace softinv::qp

@@ -14,9 +14,10 @@ class WorkingSetFactor {
  public:
   using Index = Eigen::Index;
 
-  /// Empty working set on n variables: Q = I, k = 0, and H Z = H.
+  /// Empty working set on n variables: Q = I, k = 0, and H Z = H. Storage is kept at capacity × capacity
+  /// (capacity ≥ n): a later reset with another n up to it allocates nothing.
   /// @param[in] H  (n × n) the Hessian on the free variables; a zero one skips the H Z bookkeeping
-  void reset(const Eigen::MatrixXd& H, bool zero_hessian);
+  void reset(const Eigen::Ref<const Eigen::MatrixXd>& H, bool zero_hessian, Index capacity);
 
   /// Appends the normal a (n) as column k. False (and nothing changes) when a lies in the span of the
   /// working set to a relative tolerance: ‖Z(:)ᵀ a‖ ≤ dependence_tolerance × ‖a‖.
@@ -25,7 +26,7 @@ class WorkingSetFactor {
   bool add_unit(Index p, double dependence_tolerance);
   /// Removes column j (0 ≤ j < k); the columns after it move down by one.
   /// @param[in] H  the Hessian given to reset() (for the column of H Z that the removal adds)
-  void remove(Index j, const Eigen::MatrixXd& H);
+  void remove(Index j, const Eigen::Ref<const Eigen::MatrixXd>& H);
 
   [[nodiscard]] Index n() const { return n_; }
   [[nodiscard]] Index k() const { return k_; }
@@ -39,15 +40,15 @@ class WorkingSetFactor {
   [[nodiscard]] auto R() const { return R_.topLeftCorner(k_, k_).triangularView<Eigen::Upper>(); }
 
   /// Multipliers mu (k) of A mu = v for v in the range of A: mu = R⁻¹ Yᵀ v. Uses the buffer tmp (n).
-  void range_solve(const Eigen::VectorXd& v, Eigen::VectorXd& tmp, Eigen::VectorXd& mu) const;
-  /// Least-norm dx (n) with Aᵀ dx = r (k): dx = Y R⁻ᵀ r. Overwrites r with R⁻ᵀ r.
+  void range_solve(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::VectorXd& tmp, Eigen::VectorXd& mu) const;
+  /// Least-norm dx (first n entries) with Aᵀ dx = r (first k entries): dx = Y R⁻ᵀ r. Overwrites r with R⁻ᵀ r.
   void least_norm(Eigen::VectorXd& r, Eigen::VectorXd& dx) const;
 
  private:
   void rotate_columns(Index i, Index j, double c, double s, bool hessian_too);
 
-  Eigen::MatrixXd Q_, R_, HQ_;  ///< (n × n) each; HQ_ holds H Q only in its columns k..n−1
-  Eigen::VectorXd w_;           ///< (n) Qᵀ a of the column being added
+  Eigen::MatrixXd Q_, R_, HQ_;  ///< (capacity²) each, used (n × n); HQ_ holds H Q only in its columns k..n−1
+  Eigen::VectorXd w_;           ///< (capacity) Qᵀ a of the column being added
   Index n_ = 0, k_ = 0;
   bool zero_hessian_ = false;
 };

@@ -1,0 +1,119 @@
+/// @file test_qpcc_alloc.cpp
+/// A warm QPCC solve of a problem of unchanged size allocates nothing (issue 4). This file replaces the
+/// C allocator entry points of the test executable (malloc, calloc, realloc, the aligned ones: Eigen's
+/// and operator new's heap memory all comes from them) by counting wrappers around glibc's; counting
+/// is armed only around the solves under test. Under AddressSanitizer, which owns malloc, the test is
+/// skipped.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "solvers/pivoting.hpp"
+#include "solvers/random_qpcc.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SOFTINV_COUNT_ALLOCATIONS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SOFTINV_COUNT_ALLOCATIONS 0
+#endif
+#endif
+#ifndef SOFTINV_COUNT_ALLOCATIONS
+#define SOFTINV_COUNT_ALLOCATIONS 1
+#endif
+
+namespace {
+bool g_armed = false;
+std::int64_t g_allocations = 0;
+void count() {
+  if (g_armed) ++g_allocations;
+}
+}  // namespace
+
+#if SOFTINV_COUNT_ALLOCATIONS
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+
+void* malloc(std::size_t size) {
+  count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  count();
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  count();
+  *out = __libc_memalign(alignment, size);
+  return *out ? 0 : 12;  // ENOMEM
+}
+}
+#endif
+
+namespace {
+
+using softinv::qpcc::Index;
+using softinv::qpcc::Problem;
+
+/// The benchmark's sizes: the paper's four robots (Table II) and 300 contact variables.
+struct Size {
+  Index effector_rows, actuators, contacts;
+};
+constexpr Size kSizes[] = {{3, 4, 3}, {9, 21, 13}, {12, 8, 27}, {9, 9, 4}, {12, 20, 100}};
+
+TEST(QpccAllocation, WarmSolveOfAnUnchangedSizeAllocatesNothing) {
+  if (!SOFTINV_COUNT_ALLOCATIONS) GTEST_SKIP() << "AddressSanitizer owns malloc";
+  {  // the counter itself works: an allocation while armed is seen
+    void* (*volatile allocate)(std::size_t) = std::malloc;  // volatile: the call cannot be elided
+    g_allocations = 0;
+    g_armed = true;
+    void* probe = allocate(64);
+    g_armed = false;
+    std::free(probe);
+    ASSERT_GT(g_allocations, 0);
+  }
+  const softinv::qpcc::PivotingSolver solver;
+  for (const Size& size : kSizes) {
+    softinv::qpcc::RandomProblemShape shape;
+    shape.n_effector_rows = size.effector_rows;
+    shape.n_actuators = size.actuators;
+    shape.n_contacts = size.contacts;
+    shape.contact_gap_mean = 0.3;
+    const Problem base = softinv::qpcc::random_problem(shape, 9000);
+    Problem p = base;
+    softinv::qpcc::Workspace ws;
+    softinv::qpcc::Result r;
+    solver.solve(p, {}, ws, r);  // the first solve sizes the workspace
+    ASSERT_EQ(r.status, softinv::qpcc::Status::solved);
+    for (int step = 1; step <= 5; ++step) {  // the next time steps: δ_free drifts by about 1 %
+      for (Index i = 0; i < p.delta_free.size(); ++i) {
+        p.delta_free[i] = base.delta_free[i] * (1.0 + 0.01 * std::sin(0.1 * step + static_cast<double>(i)));
+      }
+      g_allocations = 0;
+      g_armed = true;
+      solver.solve(p, {}, ws, r);
+      g_armed = false;
+      const std::string where = std::to_string(3 * size.contacts) + " contact variables, step " + std::to_string(step);
+      EXPECT_EQ(r.status, softinv::qpcc::Status::solved) << where;
+      EXPECT_EQ(g_allocations, 0) << where;
+    }
+  }
+}
+
+}  // namespace
