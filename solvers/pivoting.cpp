@@ -165,8 +165,8 @@ Index most_violated_contact(const Problem& p, const Workspace& ws, Visited& visi
 }
 
 /// The first piece: the Gauss-Seidel modes; if their QP is infeasible, the most violated contact is
-/// flipped (to modes not yet tried, at most max_pivots times), then displacement bounds are released if
-/// that is allowed.
+/// flipped (to modes not yet tried, at most max_pivots times), then the uniform modes are tried, then
+/// displacement bounds are released if that is allowed.
 qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
   Visited visited(ws, ws.sticking.size());
   visited.insert(ws.sticking, -1);
@@ -176,6 +176,15 @@ qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Resul
     if (i < 0) break;
     visited.insert(ws.sticking, i);
     flip_contact(p, i, ws);
+    st = solve_piece(p, s, ws, result, true, false);
+  }
+  // The repair can stall (every flip of the current modes tried): the uniform modes, all contacts
+  // inactive then all sticking, before any displacement bound is released.
+  for (const std::uint8_t mode : {std::uint8_t{0}, std::uint8_t{1}}) {
+    if (st != qp::Status::infeasible) break;
+    ws.modes.assign(ws.sticking.size(), mode);
+    if (!visited.insert(ws.modes, -1)) continue;
+    set_contact_modes(p, ws.modes, ws);
     st = solve_piece(p, s, ws, result, true, false);
   }
   if (st == qp::Status::infeasible) st = solve_piece(p, s, ws, result, true, true);

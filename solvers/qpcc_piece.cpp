@@ -166,6 +166,16 @@ void finish_result(const Problem& p, Workspace& ws, Result& result) {
     result.complementarity = std::max(result.complementarity, work);
   }
   result.effective_energy_weight = ws.effective_energy_weight;
+  // Never a "solved" point that violates its piece: the QP's relative tolerances (1e-9) with room for
+  // the conditioning of W, relative to the scale of the bounds and of the rows at the solution.
+  if (result.status == Status::solved || result.status == Status::local_optimum_at_pivot_limit) {
+    double scale = 1.0;
+    for (Index r = 0; r < ws.qp.C.rows(); ++r) {
+      for (const double b : {ws.qp.c_lower[r], ws.qp.c_upper[r]}) scale = std::isfinite(b) ? std::max(scale, std::abs(b)) : scale;
+    }
+    scale = std::max(scale, ws.qp.C.lpNorm<Eigen::Infinity>() * q.x.lpNorm<Eigen::Infinity>());
+    if (!(q.primal_residual <= 1e-6 * scale) || !q.x.allFinite()) result.status = Status::numerical_failure;
+  }
   ws.has_previous = result.status == Status::solved || result.status == Status::local_optimum_at_pivot_limit;
   ws.previous_actuators = na;
   ws.previous_contacts = nc;

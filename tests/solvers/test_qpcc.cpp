@@ -148,3 +148,40 @@ TEST(Qpcc, WarmStartCutsQpIterations) {
 }
 
 }  // namespace
+
+namespace {
+
+/// Penetrating starts (negative free gaps) make the Gauss-Seidel piece infeasible more often: pivoting
+/// must then find a feasible piece or say infeasible, never call an infeasible point solved.
+TEST(Qpcc, InfeasibleFirstPieceIsRepairedOrReportedHonestly) {
+  const softinv::qpcc::PivotingSolver pivoting;
+  const softinv::qpcc::EnumerateSolver enumerate;
+  int total = 0, misses = 0, repaired = 0;
+  for (Index nc = 1; nc <= 6; ++nc) {
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+      auto s = shape(nc, seed);
+      s.contact_gap_mean = -0.5;
+      const Problem p = softinv::qpcc::random_problem(s, 5150 + 100 * static_cast<std::uint64_t>(nc) + seed);
+      softinv::qpcc::Workspace w1, w2;
+      Result rp, re;
+      pivoting.solve(p, {}, w1, rp);
+      enumerate.solve(p, {}, w2, re);
+      const std::string where = "nc " + std::to_string(nc) + " seed " + std::to_string(seed);
+      if (re.status != Status::solved) continue;
+      ++total;
+      if (rp.status == Status::solved) {
+        expect_feasible(p, rp, where);
+        if (rp.qp_solves > rp.pivots + 1) ++repaired;
+      } else {
+        ++misses;
+        EXPECT_NE(rp.status, Status::local_optimum_at_pivot_limit) << where;
+      }
+    }
+  }
+  std::cout << "[ penetrating starts: " << total << " feasible problems, " << repaired
+            << " solved after more pieces than pivots, " << misses << " reported unsolved ]\n";
+  RecordProperty("penetrating_misses", std::to_string(misses));
+  EXPECT_EQ(misses, 0);
+}
+
+}  // namespace
