@@ -4,6 +4,9 @@ project(softinv VERSION 0.1.0 LANGUAGES CXX C)
 # ---- options ---------------------------------------------------------------
 set(SOFTINV_CUDA "AUTO" CACHE STRING "Build the CUDA backends in gpu/: AUTO (if nvcc is found), ON, OFF")
 set_property(CACHE SOFTINV_CUDA PROPERTY STRINGS AUTO ON OFF)
+set(SOFTINV_CUDSS "AUTO" CACHE STRING "Build the gpu-cudss backend (NVIDIA cuDSS, from PyPI by scripts/fetch-cudss.sh): AUTO, ON, OFF")
+set_property(CACHE SOFTINV_CUDSS PROPERTY STRINGS AUTO ON OFF)
+set(CUDSS_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/third_party/cudss" CACHE PATH "cuDSS folder holding include/cudss.h and lib/libcudss.so*")
 option(SOFTINV_BUILD_TESTS "Build the GoogleTest suites in tests/" ON)
 option(SOFTINV_BUILD_BENCH "Build the Google Benchmark suites in bench/ (not part of the default build)" OFF)
 option(SOFTINV_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
@@ -65,6 +68,23 @@ if(NOT SOFTINV_CUDA STREQUAL "OFF")
   endif()
 endif()
 message(STATUS "softinv: CUDA backends ${SOFTINV_HAVE_CUDA}")
+
+# cuDSS (optional, not in the CUDA toolkit): the gpu-cudss backend.
+set(SOFTINV_HAVE_CUDSS OFF)
+if(SOFTINV_HAVE_CUDA AND NOT SOFTINV_CUDSS STREQUAL "OFF")
+  find_path(CUDSS_INCLUDE_DIR cudss.h HINTS ${CUDSS_ROOT}/include)
+  find_library(CUDSS_LIBRARY NAMES cudss libcudss.so.0 libcudss.so.1 HINTS ${CUDSS_ROOT}/lib)
+  if(CUDSS_INCLUDE_DIR AND CUDSS_LIBRARY)
+    set(SOFTINV_HAVE_CUDSS ON)
+  elseif(SOFTINV_CUDSS STREQUAL "ON")
+    message(FATAL_ERROR "SOFTINV_CUDSS=ON but cuDSS was not found under CUDSS_ROOT=${CUDSS_ROOT} (run scripts/fetch-cudss.sh)")
+  endif()
+endif()
+if(SOFTINV_HAVE_CUDSS)
+  message(STATUS "softinv: cuDSS backend ON (${CUDSS_LIBRARY})")
+else()
+  message(STATUS "softinv: cuDSS backend OFF")
+endif()
 
 # Warnings for our own targets.
 # Drop shared libraries a binary does not use (GPU test binaries need no gmsh on the device machine).

@@ -9,10 +9,13 @@
 /// `/threads` variants) each body on its own host thread, so that the bodies' streams overlap on the GPU.
 /// Counters: the backends' own phase timings (ms, device synchronised, summed over bodies), averaged over
 /// the iterations; with threads their sum exceeds the step's wall time.
+/// The first iteration's W of every body is checked against the `cpu` backend's (itself tested against
+/// cpu-ref to 1e-9): a relative error above 1e-8 stops the benchmark with an error instead of a time.
 /// Run: bench_gpu_compliance --benchmark_format=json --benchmark_out=gpu.json
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <string>
@@ -33,7 +36,12 @@ using softinv::gpu_test::Body;
 struct Scene {
   std::vector<Body> bodies;
   std::vector<softinv::SparseRowMatrix> rows;
+  std::vector<Eigen::MatrixXd> expected_W;  // W of each body by the `cpu` backend
 };
+
+/// Bound on the relative error of W against `cpu`: two Cholesky factorisations agree to ~cond(A)·eps (tests
+/// bound it by 4e6·eps ≈ 9e-10 on the test bodies); 1e-8 leaves room for the larger bodies here.
+constexpr double kCheckTol = 1e-8;
 
 Scene make_scene(const std::string& name) {
   Scene scene;
@@ -50,6 +58,13 @@ Scene make_scene(const std::string& name) {
   std::uint64_t seed = 1;
   for (const Body& body : scene.bodies)
     scene.rows.push_back(softinv::random_rows(body.mesh, rows_per_body, seed++, body.fixed));
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    auto reference = softinv::make_backend(BackendKind::Cpu);
+    reference->analyze(scene.bodies[b].A);
+    reference->factorize(scene.bodies[b].A);
+    scene.expected_W.emplace_back();
+    reference->compliance(scene.rows[b], scene.expected_W.back());
+  }
   return scene;
 }
 
@@ -63,9 +78,13 @@ const Scene& scene(const std::string& name) {
 
 void bench_step(benchmark::State& state, const std::string& scene_name, BackendKind kind, bool threads) {
   std::string why;
-  if ((kind == BackendKind::GpuSparse || kind == BackendKind::GpuDense) &&
-      !softinv::gpu::device_available(&why)) {
+  const bool gpu = kind != BackendKind::CpuRef && kind != BackendKind::Cpu;
+  if (gpu && !softinv::gpu::device_available(&why)) {
     state.SkipWithError(("no device: " + why).c_str());
+    return;
+  }
+  if (kind == BackendKind::GpuCudss && !softinv::gpu::cudss_compiled()) {
+    state.SkipWithError("built without cuDSS (SOFTINV_CUDSS)");
     return;
   }
   const Scene& s = scene(scene_name);
@@ -84,6 +103,7 @@ void bench_step(benchmark::State& state, const std::string& scene_name, BackendK
     backends[b]->factorize(s.bodies[b].A);
     backends[b]->compliance(s.rows[b], Ws[b]);
   };
+  bool checked = false;
   for (auto _ : state) {
     if (threads) {
       std::vector<std::thread> workers;
@@ -91,6 +111,16 @@ void bench_step(benchmark::State& state, const std::string& scene_name, BackendK
       for (auto& w : workers) w.join();
     } else {
       for (std::size_t b = 0; b < backends.size(); ++b) step(b);
+    }
+    if (!checked) {
+      checked = true;
+      double worst = 0.0;
+      for (std::size_t b = 0; b < backends.size(); ++b)
+        worst = std::max(worst, (Ws[b] - s.expected_W[b]).norm() / s.expected_W[b].norm());
+      if (!(worst < kCheckTol)) {  // also catches NaN
+        state.SkipWithError(("W differs from the cpu backend's: relative error " + std::to_string(worst)).c_str());
+        break;
+      }
     }
     for (std::size_t b = 0; b < backends.size(); ++b) {
       benchmark::DoNotOptimize(Ws[b].data());
@@ -108,7 +138,7 @@ void bench_step(benchmark::State& state, const std::string& scene_name, BackendK
 
 void register_all() {
   const BackendKind all[] = {BackendKind::CpuRef, BackendKind::Cpu, BackendKind::GpuSparse,
-                             BackendKind::GpuDense};
+                             BackendKind::GpuDense, BackendKind::GpuCudss};
   for (const char* scene_name : {"TrunkAndCup", "Box6k", "Box60k"}) {
     const bool large = std::string(scene_name) == "Box60k";
     const bool two_bodies = std::string(scene_name) == "TrunkAndCup";

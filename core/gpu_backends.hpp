@@ -25,4 +25,12 @@ std::unique_ptr<ComplianceBackend> make_sparse_backend();
 /// Dense cuSOLVER potrf, TRSM and SYRK; for small and medium bodies.
 std::unique_ptr<ComplianceBackend> make_dense_backend();
 
+/// True when this build contains the cuDSS backend (CUDA and cuDSS found at configure time).
+bool cudss_compiled();
+
+/// cuDSS sparse Cholesky on the device (analysis once per pattern, refactorisation each step), a
+/// multi-column cuDSS solve for A⁻¹ Hᵀ and a cuBLAS GEMM for W. Throws NotCompiledError naming the CMake
+/// option SOFTINV_CUDSS when built without cuDSS.
+std::unique_ptr<ComplianceBackend> make_cudss_backend();
+
 }  // namespace softinv::gpu

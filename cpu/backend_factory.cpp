@@ -17,11 +17,12 @@ namespace softinv {
 
 namespace {
 
-constexpr std::array<std::pair<BackendKind, std::string_view>, 5> kNames{{
+constexpr std::array<std::pair<BackendKind, std::string_view>, 6> kNames{{
     {BackendKind::CpuRef, "cpu-ref"},
     {BackendKind::Cpu, "cpu"},
     {BackendKind::GpuSparse, "gpu-sparse"},
     {BackendKind::GpuDense, "gpu-dense"},
+    {BackendKind::GpuCudss, "gpu-cudss"},
     {BackendKind::Auto, "auto"},
 }};
 
@@ -62,6 +63,7 @@ std::unique_ptr<ComplianceBackend> make_backend(BackendKind kind, Index num_dofs
     case BackendKind::Cpu: return cpu::make_cholmod_backend();
     case BackendKind::GpuSparse: return gpu::make_sparse_backend();
     case BackendKind::GpuDense: return gpu::make_dense_backend();
+    case BackendKind::GpuCudss: return gpu::make_cudss_backend();
     case BackendKind::Auto: break;
   }
   const auto [chosen, why] = resolve_auto(num_dofs);
@@ -85,6 +87,8 @@ std::vector<BackendInfo> list_backends() {
       {"cpu", true, true, cholmod_note},
       {"gpu-sparse", gpu::compiled(), gpu_usable, gpu_note},
       {"gpu-dense", gpu::compiled(), gpu_usable, gpu_note},
+      {"gpu-cudss", gpu::cudss_compiled(), gpu_usable && gpu::cudss_compiled(),
+       gpu::cudss_compiled() ? gpu_note : "cuDSS not found at configure time (SOFTINV_CUDSS)"},
       {"auto", true, true,
        std::string("picks ") + (auto_kind == BackendKind::Cpu ? "cpu: " + auto_why
                                                               : "gpu-dense up to " + std::to_string(kAutoDenseMaxDofs) +

@@ -1,5 +1,5 @@
 /// @file test_gpu_backends.cpp
-/// gpu-sparse and gpu-dense against cpu-ref, W's invariants, factor reuse, and bad input. Every test that
+/// gpu-sparse, gpu-dense and (when built with cuDSS) gpu-cudss against cpu-ref, W's invariants, factor reuse, and bad input. Every test that
 /// needs a device skips where none is found (this is the case in CI); the no-device path is tested there.
 
 #include <gtest/gtest.h>
@@ -37,7 +37,18 @@ constexpr Index kRows = 60;  // m > 32: the SpSM block is padded to 64 columns
   } while (false)
 
 std::unique_ptr<ComplianceBackend> make_gpu(BackendKind kind) {
-  return kind == BackendKind::GpuSparse ? gpu::make_sparse_backend() : gpu::make_dense_backend();
+  switch (kind) {
+    case BackendKind::GpuSparse: return gpu::make_sparse_backend();
+    case BackendKind::GpuCudss: return gpu::make_cudss_backend();
+    default: return gpu::make_dense_backend();
+  }
+}
+
+/// The GPU backends of this build: gpu-cudss only where cuDSS was found at configure time.
+std::vector<BackendKind> gpu_kinds() {
+  std::vector<BackendKind> kinds{BackendKind::GpuSparse, BackendKind::GpuDense};
+  if (gpu::cudss_compiled()) kinds.push_back(BackendKind::GpuCudss);
+  return kinds;
 }
 
 /// The test bodies: the shared meshes found, and two generated boxes.
@@ -85,16 +96,22 @@ TEST(GpuBackends, DenseIsEquivalentToReference) {
   expect_equivalent_to_reference(BackendKind::GpuDense);
 }
 
+TEST(GpuBackends, CudssIsEquivalentToReference) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  if (!gpu::cudss_compiled()) GTEST_SKIP() << "built without cuDSS (SOFTINV_CUDSS)";
+  expect_equivalent_to_reference(BackendKind::GpuCudss);
+}
+
 TEST(GpuBackends, ComplianceIsSymmetricPositiveSemidefinite) {
   SOFTINV_SKIP_WITHOUT_DEVICE();
   const Body body = box_body(10, 4, 4, 4.0);
-  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+  for (const BackendKind kind : gpu_kinds()) {
     SCOPED_TRACE(std::string(backend_kind_name(kind)));
     auto backend = make_gpu(kind);
     backend->analyze(body.A);
     // 100 rows on 75 nodes' worth of effectors and contacts: rank-deficient W is allowed, negative is not.
     const Result r = run_step(*backend, body.A, rows_for(body, 100, 5), 5);
-    EXPECT_EQ((r.W - r.W.transpose()).norm(), 0.0);  // both triangles come from one SYRK triangle
+    EXPECT_EQ((r.W - r.W.transpose()).norm(), 0.0);  // one SYRK triangle, or (G + Gᵀ) / 2 for gpu-cudss
     const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(r.W).eigenvalues();
     EXPECT_GE(eig.minCoeff(), -kPsdTol * eig.cwiseAbs().maxCoeff());
     EXPECT_GT(eig.maxCoeff(), 0.0);
@@ -112,7 +129,7 @@ TEST(GpuBackends, FactorReuseAcrossStepsMatchesFreshBackend) {
   ASSERT_EQ(A2.nonZeros(), body.A.nonZeros());
   const SparseMatrix* steps[] = {&body.A, &A2, &body.A};
   const Index rows[] = {40, 70, 40};
-  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+  for (const BackendKind kind : gpu_kinds()) {
     SCOPED_TRACE(std::string(backend_kind_name(kind)));
     auto reused = make_gpu(kind);
     reused->analyze(body.A);
@@ -133,7 +150,7 @@ TEST(GpuBackends, FactorReuseAcrossStepsMatchesFreshBackend) {
 TEST(GpuBackends, NoRowsGiveEmptyCompliance) {
   SOFTINV_SKIP_WITHOUT_DEVICE();
   const Body body = box_body(4, 2, 2, 5.0);
-  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+  for (const BackendKind kind : gpu_kinds()) {
     auto backend = make_gpu(kind);
     backend->analyze(body.A);
     backend->factorize(body.A);
@@ -147,7 +164,7 @@ TEST(GpuBackends, IndefiniteMatrixThrowsNumericalError) {
   SOFTINV_SKIP_WITHOUT_DEVICE();
   const Body body = box_body(4, 2, 2, 5.0);
   const SparseMatrix negated = -body.A;
-  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+  for (const BackendKind kind : gpu_kinds()) {
     auto backend = make_gpu(kind);
     backend->analyze(negated);
     EXPECT_THROW(backend->factorize(negated), NumericalError) << backend_kind_name(kind);
@@ -159,7 +176,7 @@ TEST(GpuBackends, NonFiniteMatrixThrowsNumericalError) {
   const Body body = box_body(4, 2, 2, 5.0);
   SparseMatrix bad = body.A;
   bad.valuePtr()[bad.nonZeros() / 2] = std::numeric_limits<double>::quiet_NaN();
-  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+  for (const BackendKind kind : gpu_kinds()) {
     auto backend = make_gpu(kind);
     backend->analyze(bad);
     EXPECT_THROW(backend->factorize(bad), NumericalError) << backend_kind_name(kind);
@@ -170,7 +187,7 @@ TEST(GpuBackends, BadArgumentsThrowInvalidArgument) {
   SOFTINV_SKIP_WITHOUT_DEVICE();
   const Body body = box_body(4, 2, 2, 5.0);
   const Index n = body.A.rows();
-  for (const BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense}) {
+  for (const BackendKind kind : gpu_kinds()) {
     SCOPED_TRACE(std::string(backend_kind_name(kind)));
     auto backend = make_gpu(kind);
     EXPECT_THROW(backend->factorize(body.A), InvalidArgument);  // before analyze
@@ -195,6 +212,8 @@ TEST(GpuBackends, DeviceQueriesAgree) {
     EXPECT_NE(why.find("SOFTINV_CUDA"), std::string::npos) << why;
     EXPECT_THROW(gpu::make_sparse_backend(), NotCompiledError);
     EXPECT_THROW(gpu::make_dense_backend(), NotCompiledError);
+    EXPECT_FALSE(gpu::cudss_compiled());
+    EXPECT_THROW(gpu::make_cudss_backend(), NotCompiledError);
     return;
   }
   const bool available = gpu::device_available(&why);
@@ -205,6 +224,11 @@ TEST(GpuBackends, DeviceQueriesAgree) {
     EXPECT_FALSE(why.empty());
     EXPECT_THROW(gpu::make_sparse_backend(), NoDeviceError);
     EXPECT_THROW(gpu::make_dense_backend(), NoDeviceError);
+  }
+  if (!gpu::cudss_compiled()) {
+    EXPECT_THROW(gpu::make_cudss_backend(), NotCompiledError);
+  } else if (!available) {
+    EXPECT_THROW(gpu::make_cudss_backend(), NoDeviceError);
   }
 }
 

@@ -1,0 +1,314 @@
+/// @file cudss_backend_cuda.cpp
+/// gpu-cudss: the whole factorisation on the device with NVIDIA's sparse direct solver cuDSS. The pattern
+/// (the lower triangle of A in CSR) is reordered and analysed once; every step only A's values cross the
+/// bus, are gathered into that CSR on the device and refactorised (CUDSS_PHASE_REFACTORIZATION). W is then
+/// X = A⁻¹ Hᵀ for all rows of H in one multi-column cuDSS solve and W = (Hᵀ)ᵀ X by one cuBLAS GEMM.
+/// Only compiled into a real backend when CMake found cuDSS (SOFTINV_CUDSS); otherwise
+/// make_cudss_backend() throws NotCompiledError naming that option.
+
+#include <memory>
+#include <string>
+
+#include "core/compliance_backend.hpp"
+#include "core/errors.hpp"
+#include "core/gpu_backends.hpp"
+
+#if SOFTINV_HAVE_CUDSS
+
+#include <cudss.h>
+
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "gpu/backend_support.hpp"
+#include "gpu/kernels.hpp"
+
+namespace softinv::gpu {
+
+namespace {
+
+constexpr const char* kName = "gpu-cudss";
+
+const char* cudss_status_text(cudssStatus_t status) {
+  switch (status) {
+    case CUDSS_STATUS_SUCCESS: return "success";
+    case CUDSS_STATUS_NOT_INITIALIZED: return "not initialized";
+    case CUDSS_STATUS_ALLOC_FAILED: return "allocation failed";
+    case CUDSS_STATUS_INVALID_VALUE: return "invalid value";
+    case CUDSS_STATUS_NOT_SUPPORTED: return "not supported";
+    case CUDSS_STATUS_EXECUTION_FAILED: return "execution failed";
+    case CUDSS_STATUS_INTERNAL_ERROR: return "internal error";
+    default: return "unknown cuDSS status";
+  }
+}
+
+/// Turns a cuDSS status into a CudaError naming the call.
+void check_cudss(cudssStatus_t status, const char* call) {
+  if (status != CUDSS_STATUS_SUCCESS)
+    throw CudaError("cuDSS", call, static_cast<int>(status), cudss_status_text(status));
+}
+#define SOFTINV_CUDSS_CHECK(call) check_cudss((call), #call)
+
+/// The lower triangle of a symmetric CSC matrix read as CSR (column j of A is row j of A), and where each
+/// kept entry comes from in A's value array.
+struct LowerCsr {
+  std::vector<std::int32_t> row_ptr;  // (n + 1)
+  std::vector<std::int32_t> col;      // (nnz_lower)
+  std::vector<std::int32_t> source;   // (nnz_lower) index into A.valuePtr()
+};
+
+LowerCsr lower_csr_of(const SparseMatrix& A) {
+  LowerCsr L;
+  const Index n = A.rows();
+  L.row_ptr.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (Index j = 0; j < n; ++j) {
+    for (Index k = A.outerIndexPtr()[j]; k < A.outerIndexPtr()[j + 1]; ++k) {
+      if (A.innerIndexPtr()[k] > j) continue;
+      L.col.push_back(static_cast<std::int32_t>(A.innerIndexPtr()[k]));
+      L.source.push_back(static_cast<std::int32_t>(k));
+    }
+    L.row_ptr[static_cast<std::size_t>(j) + 1] = static_cast<std::int32_t>(L.col.size());
+  }
+  return L;
+}
+
+/// A dense column-major cuDSS matrix over a device buffer, re-created when its column count changes.
+class DenseDescriptor {
+ public:
+  DenseDescriptor() = default;
+  ~DenseDescriptor() { reset(); }
+  DenseDescriptor(const DenseDescriptor&) = delete;
+  DenseDescriptor& operator=(const DenseDescriptor&) = delete;
+  void bind(double* values, Index rows, Index columns) {
+    if (matrix_ != nullptr && values == values_ && rows == rows_ && columns == columns_) return;
+    reset();
+    SOFTINV_CUDSS_CHECK(cudssMatrixCreateDn(&matrix_, rows, columns, rows, values, CUDA_R_64F,
+                                            CUDSS_LAYOUT_COL_MAJOR));
+    values_ = values;
+    rows_ = rows;
+    columns_ = columns;
+  }
+  [[nodiscard]] cudssMatrix_t get() const { return matrix_; }
+  void reset() noexcept {
+    if (matrix_ != nullptr) cudssMatrixDestroy(matrix_);
+    matrix_ = nullptr;
+  }
+
+ private:
+  cudssMatrix_t matrix_ = nullptr;
+  double* values_ = nullptr;
+  Index rows_ = 0;
+  Index columns_ = 0;
+};
+
+class CudssBackend final : public ComplianceBackend {
+ public:
+  CudssBackend();
+  ~CudssBackend() override;
+  CudssBackend(const CudssBackend&) = delete;
+  CudssBackend& operator=(const CudssBackend&) = delete;
+  [[nodiscard]] std::string name() const override { return kName; }
+  void analyze(const SparseMatrix& A) override;
+  void factorize(const SparseMatrix& A) override;
+  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  void compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) override;
+  void correct(const SparseRowMatrix& H, const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) override;
+
+ private:
+  void release_matrix() noexcept;
+  void upload_values(const SparseMatrix& A);
+  void execute(int phase, cudssMatrix_t x, cudssMatrix_t b, const char* what);
+  void check_factorized(const char* call) const;
+
+  GpuContext ctx_;
+  cudssHandle_t handle_ = nullptr;
+  cudssConfig_t config_ = nullptr;
+  cudssData_t data_ = nullptr;
+  cudssMatrix_t A_ = nullptr;
+  Index n_ = 0;
+  Index nnz_A_ = 0;
+  Index nnz_lower_ = 0;
+  bool factorized_once_ = false;
+  bool factorized_ = false;
+  DeviceBuffer<std::int32_t> row_ptr_, col_, source_;
+  DeviceBuffer<double> values_A_, values_lower_;
+  DeviceBuffer<double> vec_b_, vec_x_;  // (n) one right-hand side and its solution
+  DeviceBuffer<double> B_, X_;          // (n × m) Hᵀ and A⁻¹ Hᵀ
+  PinnedBuffer<double> vec_host_;
+  DenseDescriptor vec_b_desc_, vec_x_desc_, B_desc_, X_desc_;
+  DeviceCsr H_;
+  DeviceBuffer<double> W_device_;
+  PinnedBuffer<double> W_host_;
+};
+
+CudssBackend::CudssBackend() {
+  SOFTINV_CUDSS_CHECK(cudssCreate(&handle_));
+  SOFTINV_CUDSS_CHECK(cudssSetStream(handle_, ctx_.stream()));
+  SOFTINV_CUDSS_CHECK(cudssConfigCreate(&config_));
+}
+
+CudssBackend::~CudssBackend() {
+  vec_b_desc_.reset();
+  vec_x_desc_.reset();
+  B_desc_.reset();
+  X_desc_.reset();
+  release_matrix();
+  if (config_ != nullptr) cudssConfigDestroy(config_);
+  if (handle_ != nullptr) cudssDestroy(handle_);
+}
+
+void CudssBackend::release_matrix() noexcept {
+  if (A_ != nullptr) cudssMatrixDestroy(A_);
+  if (data_ != nullptr) cudssDataDestroy(handle_, data_);
+  A_ = nullptr;
+  data_ = nullptr;
+}
+
+void CudssBackend::execute(int phase, cudssMatrix_t x, cudssMatrix_t b, const char* what) {
+  check_cudss(cudssExecute(handle_, phase, config_, data_, A_, x, b), what);
+}
+
+void CudssBackend::upload_values(const SparseMatrix& A) {
+  values_A_.upload(A.valuePtr(), static_cast<std::size_t>(nnz_A_), ctx_.stream());
+  gather_values(values_A_.data(), source_.data(), nnz_lower_, values_lower_.data(), ctx_.stream());
+}
+
+void CudssBackend::analyze(const SparseMatrix& A) {
+  const auto start = std::chrono::steady_clock::now();
+  check_system_matrix(A, kName);
+  factorized_ = false;
+  factorized_once_ = false;
+  release_matrix();
+  const LowerCsr L = lower_csr_of(A);
+  const cudaStream_t s = ctx_.stream();
+  n_ = A.rows();
+  nnz_A_ = A.nonZeros();
+  nnz_lower_ = static_cast<Index>(L.col.size());
+  row_ptr_.upload(L.row_ptr.data(), L.row_ptr.size(), s);
+  col_.upload(L.col.data(), L.col.size(), s);
+  source_.upload(L.source.data(), L.source.size(), s);
+  values_lower_.reserve(L.col.size());
+  upload_values(A);
+  vec_b_.reserve(static_cast<std::size_t>(n_));
+  vec_x_.reserve(static_cast<std::size_t>(n_));
+  vec_host_.reserve(static_cast<std::size_t>(n_));
+  vec_b_desc_.bind(vec_b_.data(), n_, 1);
+  vec_x_desc_.bind(vec_x_.data(), n_, 1);
+  SOFTINV_CUDSS_CHECK(cudssDataCreate(handle_, &data_));
+  SOFTINV_CUDSS_CHECK(cudssMatrixCreateCsr(&A_, n_, n_, nnz_lower_, row_ptr_.data(), nullptr, col_.data(),
+                                           values_lower_.data(), CUDA_R_32I, CUDA_R_32I, CUDA_R_64F,
+                                           CUDSS_MTYPE_SPD, CUDSS_MVIEW_LOWER, CUDSS_BASE_ZERO));
+  execute(CUDSS_PHASE_ANALYSIS, vec_x_desc_.get(), vec_b_desc_.get(), "cudssExecute(ANALYSIS)");
+  ctx_.synchronize();  // the host pattern vectors must outlive their copies
+  timings_.analyze_ms = elapsed_ms(start);
+}
+
+void CudssBackend::factorize(const SparseMatrix& A) {
+  const auto start = std::chrono::steady_clock::now();
+  check_same_pattern(A, n_, nnz_A_, kName);
+  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kName);
+  factorized_ = false;
+  upload_values(A);
+  if (factorized_once_)
+    execute(CUDSS_PHASE_REFACTORIZATION, vec_x_desc_.get(), vec_b_desc_.get(), "cudssExecute(REFACTORIZATION)");
+  else
+    execute(CUDSS_PHASE_FACTORIZATION, vec_x_desc_.get(), vec_b_desc_.get(), "cudssExecute(FACTORIZATION)");
+  int info = 0;
+  std::size_t written = 0;
+  SOFTINV_CUDSS_CHECK(cudssDataGet(handle_, data_, CUDSS_DATA_INFO, &info, sizeof(info), &written));
+  ctx_.synchronize();
+  if (info != 0)
+    throw NumericalError(std::string(kName) +
+                         ": the system matrix is not positive definite (cuDSS factorisation info " +
+                         std::to_string(info) + ")");
+  factorized_once_ = true;
+  factorized_ = true;
+  timings_.factorize_ms = elapsed_ms(start);
+}
+
+void CudssBackend::check_factorized(const char* call) const {
+  if (!factorized_)
+    throw InvalidArgument(std::string(kName) + ": expected factorize() before " + call + ", got none");
+}
+
+void CudssBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  const auto start = std::chrono::steady_clock::now();
+  check_factorized("solve()");
+  check_size("a right-hand side", b.size(), n_, kName);
+  const auto bytes = sizeof(double) * static_cast<std::size_t>(n_);
+  SOFTINV_GPU_CHECK(cudaMemcpyAsync(vec_b_.data(), b.data(), bytes, cudaMemcpyHostToDevice, ctx_.stream()));
+  execute(CUDSS_PHASE_SOLVE, vec_x_desc_.get(), vec_b_desc_.get(), "cudssExecute(SOLVE)");
+  SOFTINV_GPU_CHECK(
+      cudaMemcpyAsync(vec_host_.data(), vec_x_.data(), bytes, cudaMemcpyDeviceToHost, ctx_.stream()));
+  ctx_.synchronize();
+  x = Eigen::Map<const Eigen::VectorXd>(vec_host_.data(), n_);
+  timings_.solve_ms = elapsed_ms(start);
+}
+
+void CudssBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
+  const auto start = std::chrono::steady_clock::now();
+  check_factorized("compliance()");
+  check_size("a Jacobian with a number of columns", H.cols(), n_, kName);
+  const Index m = H.rows();
+  W.resize(m, m);
+  if (m == 0) return;
+  const auto count = static_cast<std::size_t>(n_) * static_cast<std::size_t>(m);
+  const auto mm = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);
+  B_.reserve(count);
+  X_.reserve(count);
+  W_device_.reserve(mm);
+  W_host_.reserve(mm);
+  B_desc_.bind(B_.data(), n_, m);
+  X_desc_.bind(X_.data(), n_, m);
+  H_.upload(H, ctx_.stream());
+  SOFTINV_GPU_CHECK(cudaMemsetAsync(B_.data(), 0, sizeof(double) * count, ctx_.stream()));
+  scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), nullptr, B_.data(), n_,
+                          ctx_.stream());                                             // B = Hᵀ
+  execute(CUDSS_PHASE_SOLVE, X_desc_.get(), B_desc_.get(), "cudssExecute(SOLVE, Hᵀ)");  // X = A⁻¹ Hᵀ
+  const double one = 1.0;
+  const double zero = 0.0;
+  const auto mi = static_cast<int>(m);
+  const auto ni = static_cast<int>(n_);
+  SOFTINV_GPU_CHECK(cublasDgemm(ctx_.cublas(), CUBLAS_OP_T, CUBLAS_OP_N, mi, mi, ni, &one, B_.data(), ni,
+                                X_.data(), ni, &zero, W_device_.data(), mi));  // W = H A⁻¹ Hᵀ
+  SOFTINV_GPU_CHECK(cudaMemcpyAsync(W_host_.data(), W_device_.data(), mm * sizeof(double),
+                                    cudaMemcpyDeviceToHost, ctx_.stream()));
+  ctx_.synchronize();
+  const Eigen::Map<const Eigen::MatrixXd> G(W_host_.data(), m, m);
+  W = 0.5 * (G + G.transpose());  // exact W is symmetric; the GEMM's rounding is not
+  timings_.compliance_ms = elapsed_ms(start);
+}
+
+void CudssBackend::correct(const SparseRowMatrix& H, const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) {
+  const auto start = std::chrono::steady_clock::now();
+  check_size("a Jacobian with a number of columns", H.cols(), n_, kName);
+  check_size("a force vector", lambda.size(), H.rows(), kName);
+  const Eigen::VectorXd rhs = H.transpose() * lambda;
+  solve(rhs, dx);
+  timings_.correct_ms = elapsed_ms(start);
+}
+
+}  // namespace
+
+bool cudss_compiled() { return true; }
+
+std::unique_ptr<ComplianceBackend> make_cudss_backend() { return std::make_unique<CudssBackend>(); }
+
+}  // namespace softinv::gpu
+
+#else  // built with CUDA but without cuDSS
+
+namespace softinv::gpu {
+
+bool cudss_compiled() { return false; }
+
+std::unique_ptr<ComplianceBackend> make_cudss_backend() {
+  throw NotCompiledError(
+      "the gpu-cudss backend was not compiled: cuDSS was not found; run scripts/fetch-cudss.sh and "
+      "configure with -DSOFTINV_CUDSS=ON (or -DCUDSS_ROOT=DIR)");
+}
+
+}  // namespace softinv::gpu
+
+#endif
