@@ -196,9 +196,15 @@ void CudssBackend::analyze(const SparseMatrix& A) {
   vec_b_desc_.bind(vec_b_.data(), n_, 1);
   vec_x_desc_.bind(vec_x_.data(), n_, 1);
   SOFTINV_CUDSS_CHECK(cudssDataCreate(handle_, &data_));
+#if CUDSS_VERSION_MAJOR == 0 && CUDSS_VERSION_MINOR < 8  // cuDSS 0.7: one index type for offsets and columns
+  SOFTINV_CUDSS_CHECK(cudssMatrixCreateCsr(&A_, n_, n_, nnz_lower_, row_ptr_.data(), nullptr, col_.data(),
+                                           values_lower_.data(), CUDA_R_32I, CUDA_R_64F, CUDSS_MTYPE_SPD,
+                                           CUDSS_MVIEW_LOWER, CUDSS_BASE_ZERO));
+#else
   SOFTINV_CUDSS_CHECK(cudssMatrixCreateCsr(&A_, n_, n_, nnz_lower_, row_ptr_.data(), nullptr, col_.data(),
                                            values_lower_.data(), CUDA_R_32I, CUDA_R_32I, CUDA_R_64F,
                                            CUDSS_MTYPE_SPD, CUDSS_MVIEW_LOWER, CUDSS_BASE_ZERO));
+#endif
   execute(CUDSS_PHASE_ANALYSIS, vec_x_desc_.get(), vec_b_desc_.get(), "cudssExecute(ANALYSIS)");
   ctx_.synchronize();  // the host pattern vectors must outlive their copies
   timings_.analyze_ms = elapsed_ms(start);
