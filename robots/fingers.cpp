@@ -26,6 +26,12 @@ constexpr double kAlarmDistance = 6.0;     // mm
 // surface: 1e-5 0.87 mm, 3e-6 0.60 mm, 1e-6 0.53 mm, all three fingers sticking; 3e-6 keeps a margin from
 // the finger-dropping local optimum.
 constexpr double kEnergyWeight = 3e-6;
+// Contact patch of a fingertip: its local-minimum contact plus every bar surface node within this distance of
+// the sphere (twice the contact distance). Measured on the default scenario (mean contact variables, paper 12;
+// mean tracking error): 0 (local minima only) 9.0, 0.603 mm; 1 mm (the contact distance) 10.3, 0.603 mm;
+// 2 mm 13.0, 0.599 mm; 6 mm (the alarm distance: every node the proximity method sees) 40, 0.608 mm.
+// The extra contacts are mostly inactive (3.0 sticking on average in all four).
+constexpr double kPatchDistance = 2.0;     // mm
 constexpr double kMinNormalForce = 20.0;   // mN (0.02 N)
 constexpr double kMaxTargetShift = 5.0;    // mm per step
 constexpr double kEffectorInset = 0.1;     // controlled points at 10 % of the length from each end
@@ -133,6 +139,7 @@ FingersRobot::FingersRobot(const RobotOptions& options, const FingersScenario& s
     sphere.radius = r;
     sphere.body = index;
     sphere.node = 0;
+    sphere.patch_distance = kPatchDistance;
     scene_.sphere_contacts.push_back({0, sphere});
   }
   scene_.proximity = {kAlarmDistance, kContactDistance};

@@ -1,12 +1,15 @@
 // The fingers robot (paper, Fig. 11): a soft bar with no fixed node held and bent by three fingertips.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <limits>
 
+#include "core/collision_sphere.hpp"
+#include "core/collision_surface.hpp"
 #include "core/compliance_backend.hpp"
 #include "core/errors.hpp"
 #include "robots/fingers.hpp"
@@ -119,7 +122,8 @@ double held_straight_error(const FingersScenario& sc) {
 // The default scenario (180 steps, ~11 s in Release): the bar, with no fixed node, stays in the grasp (its
 // barycentre moves < drop_band along gravity: a lost grasp falls h²g ≈ 1 mm in the first step alone and
 // ~160 mm in 180 steps), the three controlled points follow the arc with at most half the error of a bar
-// held straight (1.48 mm), every QPCC is solved, and each fingertip gives its one contact.
+// held straight (1.48 mm) and within kTrackingBar, every QPCC is solved, and the fingertips' contact patches
+// give Table II's contact variables.
 TEST(FingersRobot, DefaultScenarioHoldsAndBendsTheBar) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsHoldTheBar covers the loop";
@@ -128,15 +132,48 @@ TEST(FingersRobot, DefaultScenarioHoldsAndBendsTheBar) {
   const nlohmann::json m = run(*robot, robot->default_steps());
   EXPECT_FALSE(m["bar_dropped"].get<bool>()) << m.dump();
   EXPECT_LE(m["tracking_error_mean"].get<double>(), 0.5 * held_straight_error(FingersScenario{})) << m.dump();
+  // Measured 0.599 mm (0.603 with one contact per fingertip); the bar leaves 10 % for round-off-driven changes
+  // of the QPCC's local optimum.
+  constexpr double kTrackingBar = 0.66;  // mm
+  EXPECT_LE(m["tracking_error_mean"].get<double>(), kTrackingBar) << m.dump();
   EXPECT_EQ(m["unsolved_steps"].get<int>(), 0) << m.dump();
-  // Known gap: the paper averages 4 contacts (12 variables) with three fingertips; our sphere detector keeps
-  // one contact per local minimum of the distance, so a fingertip on a convex bar gives exactly one (9
-  // variables, 25 % below Table II). Asserted as it is, so that a change is seen.
-  EXPECT_DOUBLE_EQ(m["mean_contact_variables"].get<double>(), 9.0) << m.dump();
+  // The paper averages 12 contact variables (4 contacts) with three fingertips: each fingertip's local
+  // minimum plus the bar nodes of its 2 mm patch give 13.0 (9 with the local minima alone).
+  EXPECT_NEAR(m["mean_contact_variables"].get<double>(), kPaperContactVariables,
+              kTableTolerance * kPaperContactVariables) << m.dump();
   // All three fingers hold (3 sticking contacts nearly every step), not the two-finger local optimum that
   // pinches with two and bends by their shear (2.0 sticking on average, 1.8 mm error).
   constexpr double kThreeFingerGrasp = 2.5;
   EXPECT_GE(m["mean_sticking"].get<double>(), kThreeFingerGrasp) << m.dump();
+}
+
+// At rest each fingertip touches the bar at its local minimum of the distance; the patch adds the bar nodes
+// within patch_distance of the sphere, each once and none at the local minimum's own corner.
+TEST(FingersRobot, ContactPatchesAddDistinctNodes) {
+  const auto robot = make_fingers_robot({});
+  const Scene& s = robot->scene();
+  const auto& body = *s.deformables.front();
+  const CollisionSurface surface(0, body.mesh().surface, body.x);
+  for (const auto& model : s.sphere_contacts) {
+    SphereObstacle one = model.sphere;
+    one.patch_distance = 0.0;
+    const Eigen::VectorXd& centre = s.rigid_points[static_cast<std::size_t>(one.body) - 1].x;
+    const auto local = sphere_contacts(surface, one, centre, s.proximity);
+    const auto patch = sphere_contacts(surface, model.sphere, centre, s.proximity);
+    ASSERT_EQ(local.size(), 1U);
+    ASSERT_GE(patch.size(), local.size());
+    std::vector<Index> nodes;
+    for (std::size_t k = local.size(); k < patch.size(); ++k) {
+      EXPECT_EQ(patch[k].a.weights[0], 1.0);
+      EXPECT_LT(patch[k].gap + s.proximity.contact_distance, model.sphere.patch_distance);
+      nodes.push_back(patch[k].a.nodes[0]);
+    }
+    std::sort(nodes.begin(), nodes.end());
+    EXPECT_EQ(std::adjacent_find(nodes.begin(), nodes.end()), nodes.end());
+  }
+  SphereObstacle bad = s.sphere_contacts.front().sphere;
+  bad.patch_distance = -1.0;
+  EXPECT_THROW(sphere_contacts(surface, bad, s.rigid_points.front().x, s.proximity), InvalidArgument);
 }
 
 // The first 40 steps (settling, then a third of the bend): the grasp holds the bar against gravity.
