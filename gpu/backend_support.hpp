@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 
+#include "core/compliance_backend.hpp"
 #include "core/types.hpp"
 #include "gpu/device_buffer.hpp"
 #include "gpu/gpu_context.hpp"
@@ -46,6 +47,16 @@ class DeviceCsr {
 /// @param      W_device, W_host  workspaces (grow as needed)
 void syrk_to_host(const GpuContext& ctx, const double* Y, Index n, Index m, Index ld,
                   DeviceBuffer<double>& W_device, PinnedBuffer<double>& W_host, Eigen::MatrixXd& W);
+
+/// The correction dx = A⁻¹ Hᵀ λ through `backend.solve()`: checks the sizes ("expected ..., got ..."), forms
+/// Hᵀ λ on the host (m ≪ n, cheaper than a device round trip for H) and solves. Every GPU backend's correct().
+/// @param[in]  n       the backend's analysed size
+/// @param[in]  H       (m × n) Jacobian
+/// @param[in]  lambda  (m) constraint forces
+/// @param[out] dx      (n)
+/// @return the elapsed time, ms
+double correct_by_solve(ComplianceBackend& backend, Index n, const SparseRowMatrix& H,
+                        const Eigen::VectorXd& lambda, Eigen::VectorXd& dx, const char* name);
 
 /// Milliseconds elapsed since `start` on the steady clock.
 inline double elapsed_ms(std::chrono::steady_clock::time_point start) {

@@ -70,4 +70,14 @@ void syrk_to_host(const GpuContext& ctx, const double* Y, Index n, Index m, Inde
     for (Index i = 0; i < j; ++i) W(i, j) = W(j, i);
 }
 
+double correct_by_solve(ComplianceBackend& backend, Index n, const SparseRowMatrix& H,
+                        const Eigen::VectorXd& lambda, Eigen::VectorXd& dx, const char* name) {
+  const auto start = std::chrono::steady_clock::now();
+  check_size("a Jacobian with a number of columns", H.cols(), n, name);
+  check_size("a force vector", lambda.size(), H.rows(), name);
+  const Eigen::VectorXd rhs = H.transpose() * lambda;
+  backend.solve(rhs, dx);
+  return elapsed_ms(start);
+}
+
 }  // namespace softinv::gpu

@@ -287,12 +287,7 @@ void CudssBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
 }
 
 void CudssBackend::correct(const SparseRowMatrix& H, const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) {
-  const auto start = std::chrono::steady_clock::now();
-  check_size("a Jacobian with a number of columns", H.cols(), n_, kName);
-  check_size("a force vector", lambda.size(), H.rows(), kName);
-  const Eigen::VectorXd rhs = H.transpose() * lambda;
-  solve(rhs, dx);
-  timings_.correct_ms = elapsed_ms(start);
+  timings_.correct_ms = correct_by_solve(*this, n_, H, lambda, dx, kName);
 }
 
 }  // namespace
