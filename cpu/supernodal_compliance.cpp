@@ -7,7 +7,6 @@
 #include <omp.h>
 
 #include "core/errors.hpp"
-#include "cpu/blas.hpp"
 
 namespace softinv::cpu {
 
@@ -24,10 +23,8 @@ void SupernodalCompliance::analyze(const cholmod_factor& L) {
   for (Index s = 0; s < nsuper_; ++s) {
     for (int k = super[s]; k < super[s + 1]; ++k) col_super_[static_cast<std::size_t>(k)] = static_cast<int>(s);
   }
-  max_below_ = 1;
   for (Index s = 0; s < nsuper_; ++s) {
     const int ncols = super[s + 1] - super[s];
-    max_below_ = std::max<Index>(max_below_, pi[s + 1] - pi[s] - ncols);
     if (pi[s + 1] - pi[s] > ncols) parent_[static_cast<std::size_t>(s)] = col_super_[static_cast<std::size_t>(rows[pi[s] + ncols])];
   }
   const int* perm = static_cast<const int*>(L.Perm);
@@ -59,32 +56,27 @@ void SupernodalCompliance::scatter_sorted_rows(const SparseRowMatrix& H) {
   }
 }
 
-/// Z_b ← L⁻¹ Z_b for the columns of block b, over the supernodes of its reach (children before parents):
-/// per supernode a TRSM on its diagonal block, a GEMM with the rows below, scattered into Z column by column.
+/// Z_b ← L⁻¹ Z_b for the columns of block b, over the supernodes of its reach (children before parents).
 void SupernodalCompliance::forward_solve_block(const cholmod_factor& L, Index block, Eigen::MatrixXd& tmp) {
   const int* super = static_cast<const int*>(L.super);
   const int* pi = static_cast<const int*>(L.pi);
   const int* px = static_cast<const int*>(L.px);
   const int* rows = static_cast<const int*>(L.s);
   const double* x = static_cast<const double*>(L.x);
-  const Index c0 = block_begin(block);
-  const int w = static_cast<int>(block_begin(block + 1) - c0), ldz = static_cast<int>(n_);
+  const Index c0 = block_begin(block), w = block_begin(block + 1) - c0;
   char* active = active_.data() + block * nsuper_;
-  tmp.resize(max_below_, w);
   for (Index s = 0; s < nsuper_; ++s) {
     if (!active[s]) continue;
-    const int k1 = super[s], ncols = super[s + 1] - super[s], nrows = pi[s + 1] - pi[s], below = nrows - ncols;
-    const double* Ls = x + px[s];  // nrows × ncols, column-major
-    double* Zs = Z_.data() + c0 * n_ + k1;
-    blas::trsm_lower(ncols, w, Ls, nrows, Zs, ldz);
+    const Index k1 = super[s], ncols = super[s + 1] - super[s], nrows = pi[s + 1] - pi[s];
+    const Eigen::Map<const Eigen::MatrixXd> Ls(x + px[s], nrows, ncols);
+    auto Zs = Z_.block(k1, c0, ncols, w);
+    Ls.topRows(ncols).triangularView<Eigen::Lower>().solveInPlace(Zs);
+    const Index below = nrows - ncols;
     if (below == 0) continue;
-    blas::gemm_nn(below, w, ncols, Ls + ncols, nrows, Zs, ldz, tmp.data(), static_cast<int>(max_below_));
+    tmp.resize(below, w);
+    tmp.noalias() = Ls.bottomRows(below) * Zs;
     const int* r = rows + pi[s] + ncols;
-    for (int j = 0; j < w; ++j) {
-      double* z = Z_.data() + (c0 + j) * n_;
-      const double* t = tmp.data() + j * max_below_;
-      for (int i = 0; i < below; ++i) z[r[i]] -= t[i];
-    }
+    for (Index i = 0; i < below; ++i) Z_.row(r[i]).segment(c0, w) -= tmp.row(i);
     active[parent_[static_cast<std::size_t>(s)]] = 1;
   }
 }
@@ -103,13 +95,7 @@ void SupernodalCompliance::multiply_block_pair(Index bi, Index bj) {
     if (both && run_begin < 0) run_begin = s;
     if (!both && run_begin >= 0) {
       const Index r0 = super_[static_cast<std::size_t>(run_begin)], r1 = super_[static_cast<std::size_t>(s)];
-      const double* zi = Z_.data() + ci * n_ + r0;
-      const double* zj = Z_.data() + cj * n_ + r0;
-      const int k = static_cast<int>(r1 - r0), ldz = static_cast<int>(n_), ldw = static_cast<int>(m_);
-      if (bi == bj)
-        blas::syrk_lower_tn(static_cast<int>(wi), k, zi, ldz, out.data(), ldw);  // W_sorted's lower triangle only
-      else
-        blas::gemm_tn(static_cast<int>(wi), static_cast<int>(wj), k, zi, ldz, zj, ldz, out.data(), ldw);
+      out.noalias() += Z_.block(r0, ci, r1 - r0, wi).transpose() * Z_.block(r0, cj, r1 - r0, wj);
       run_begin = -1;
     }
   }

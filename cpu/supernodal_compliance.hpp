@@ -21,7 +21,7 @@ namespace softinv::cpu {
 class SupernodalCompliance {
  public:
   /// Rows of H per block of the solve and of the product.
-  static constexpr Index kBlockRows = 8;
+  static constexpr Index kBlockRows = 16;
 
   /// Supernode of each pivot and supernodal elimination tree; once per symbolic analysis.
   /// @param[in] L  a supernodal factor (cholmod_analyze with CHOLMOD_SUPERNODAL)
@@ -43,7 +43,6 @@ class SupernodalCompliance {
   [[nodiscard]] Index block_begin(Index b) const { return std::min(b * kBlockRows, m_); }
 
   Index n_ = 0, nsuper_ = 0, m_ = 0, blocks_ = 0;
-  Index max_below_ = 1;         // most rows below the diagonal block of a supernode (≥ 1)
   std::vector<int> super_;      // first pivot of each supernode, nsuper + 1 entries
   std::vector<int> col_super_;  // supernode of each pivot
   std::vector<int> parent_;     // supernodal elimination tree, −1 at roots
