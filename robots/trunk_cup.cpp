@@ -24,8 +24,9 @@ constexpr double kRayleigh = 0.1;     // α_m and α_k, as the trunk
 constexpr double kGravity = 9810.0;   // mm/s², along −y
 constexpr double kBaseBox = 20.0;     // mm: the fixed box [−20, 20]² × [0, 20]
 constexpr double kMinTrunkLength = 100.0;  // mm: a mesh shorter than this is not a trunk along +z
-// Chord sagitta of the cup's inner wall between surface nodes (h² / 8r ≈ 4.3² / 176 ≈ 0.1 mm): the cup is
-// lowered by this much more so that no trunk node starts inside the wall between two of its nodes.
+// Chord sagitta of the cup's inner wall between surface nodes (h² / 8r ≈ 4.3² / 176 ≈ 0.1 mm): the cup's wall
+// starts this much above the highest trunk node under it, so that no trunk node starts inside the wall between
+// two of its nodes (the alarm distance, 0.6 mm, still makes them contacts from the first step).
 constexpr double kPlacementMargin = 0.15;  // mm
 
 Vec3 mean_of(const Eigen::VectorXd& x, const std::vector<Index>& nodes) {
@@ -94,17 +95,21 @@ double TrunkCupScenario::pitch_at(int step) const {
 void TrunkCupRobot::place_cup(TetMesh& cup, const TetMesh& trunk) const {
   const CupParams params;
   const double inner_radius = params.outer_radius - params.wall;
+  const double reach = inner_radius - kPlacementMargin;
   const double tip = trunk.V.col(2).maxCoeff();
   // Turn by 180° about y (x → −x, z → −z): the opening faces the base, the bottom's inner face at z = −bottom.
   cup.V.col(0) *= -1.0;
   cup.V.col(2) *= -1.0;
   const double dz = tip + scenario_.tip_clearance + params.bottom;
   const double z_open = dz - params.height;
-  double y_top = -std::numeric_limits<double>::infinity();
+  // The axis height at which the wall (radius R − margin) first touches a trunk node under the cup: a node
+  // at (x, y) touches it when the axis is at y − √((R − m)² − x²).
+  double y_axis = -std::numeric_limits<double>::infinity();
   for (Index i = 0; i < trunk.num_nodes(); ++i) {
-    if (trunk.V(i, 2) >= z_open) y_top = std::max(y_top, trunk.V(i, 1));
+    const double x = trunk.V(i, 0);
+    if (trunk.V(i, 2) >= z_open && std::abs(x) < reach) y_axis = std::max(y_axis, trunk.V(i, 1) - std::sqrt(reach * reach - x * x));
   }
-  const Vec3 shift(0.0, y_top - inner_radius - kPlacementMargin, dz);
+  const Vec3 shift(0.0, y_axis, dz);
   cup.V.rowwise() += shift.transpose();
 }
 
@@ -124,6 +129,7 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
     controlled.push_back(nearest_node(cup, Vec3(params.outer_radius * std::cos(a), params.outer_radius * std::sin(a), params.height)));
   }
   place_cup(cup, trunk);
+  controlled_ = controlled;
 
   auto trunk_body = std::make_unique<DeformableBody>(trunk, trunk_young, trunk_poisson, trunk_body_settings());
   trunk_body->fix_nodes(trunk_base_nodes(trunk));
@@ -178,43 +184,71 @@ Vec3 TrunkCupRobot::cup_axis() const {
   return (mean_of(x, cup_bottom_) - mean_of(x, cup_rim_)).normalized();
 }
 
+void TrunkCupRobot::anchor_targets() {
+  const Eigen::VectorXd& x = scene_.deformables[1]->x;
+  for (std::size_t k = 0; k < controlled_.size(); ++k) rest_targets_[k] = x.segment<3>(3 * controlled_[k]);
+  rest_barycentre_ = cup_barycentre();
+  rest_axis_ = cup_axis();
+  pivot_ = Vec3(0.0, 0.0, rest_barycentre_.z());
+}
+
 void TrunkCupRobot::update_targets(int step, double /*time*/) {
+  if (step == scenario_.settle_steps + 1) {
+    if (scenario_.anchor_after_settle) anchor_targets();
+    scene_.control.energy_weight = scenario_.tracking_energy_weight;
+  }
   pitch_ = scenario_.pitch_at(step);
   for (std::size_t k = 0; k < rest_targets_.size(); ++k) scene_.effectors[k].set_target(rotated(rest_targets_[k], pitch_));
+}
+
+void TrunkCupRobot::ErrorStat::add(double e) {
+  ++n;
+  sum += e;
+  sq += e * e;
+  max = std::max(max, e);
+}
+
+double TrunkCupRobot::ErrorStat::mean() const { return n > 0 ? sum / n : 0.0; }
+
+double TrunkCupRobot::ErrorStat::stddev() const {
+  return n > 0 ? std::sqrt(std::max(0.0, sq / n - mean() * mean())) : 0.0;
 }
 
 void TrunkCupRobot::observe(const StepRecord& record) {
   ++steps_;
   const Vec3 target = rotated(rest_barycentre_, pitch_);
   const Vec3 c = cup_barycentre();
-  const double e = (c - target).norm();
-  com_sum_ += e;
-  com_sq_ += e * e;
-  com_max_ = std::max(com_max_, e);
   const Vec3 target_axis = Eigen::AngleAxisd(-pitch_, Vec3::UnitX()) * rest_axis_;
-  const double o = std::atan2(cup_axis().cross(target_axis).norm(), cup_axis().dot(target_axis)) * 180.0 / std::numbers::pi;
-  ori_sum_ += o;
-  ori_sq_ += o * o;
+  const Vec3 axis = cup_axis();
+  const double o = std::atan2(axis.cross(target_axis).norm(), axis.dot(target_axis)) * 180.0 / std::numbers::pi;
+  const bool settling = steps_ <= scenario_.settle_steps;
+  (settling ? settle_com_ : com_).add((c - target).norm());
+  (settling ? settle_ori_ : ori_).add(o);
   if (target.y() - c.y() > scenario_.drop_band) dropped_ = true;
   contacts_sum_ += record.contacts;
   contacts_max_ = std::max(contacts_max_, record.contacts);
   contacts_min_ = contacts_min_ < 0 ? record.contacts : std::min(contacts_min_, record.contacts);
+  sticking_sum_ += record.sticking;
   if (record.status != qpcc::Status::solved) ++unsolved_steps_;
   if (record.actuator_values.size() > 0) max_shortening_ = std::max(max_shortening_, record.actuator_values.maxCoeff());
 }
 
 nlohmann::json TrunkCupRobot::measures() const {
   const double n = std::max(steps_, 1);
-  const auto stddev = [n](double sum, double sq) { return std::sqrt(std::max(0.0, sq / n - (sum / n) * (sum / n))); };
   const double mean_contacts = static_cast<double>(contacts_sum_) / n;
   return {{"cup_dropped", dropped_},
-          {"com_error_mean", com_sum_ / n},
-          {"com_error_std", stddev(com_sum_, com_sq_)},
-          {"com_error_max", com_max_},
-          {"orientation_error_mean_deg", ori_sum_ / n},
-          {"orientation_error_std_deg", stddev(ori_sum_, ori_sq_)},
+          {"com_error_mean", com_.mean()},
+          {"com_error_std", com_.stddev()},
+          {"com_error_max", com_.max},
+          {"orientation_error_mean_deg", ori_.mean()},
+          {"orientation_error_std_deg", ori_.stddev()},
+          {"orientation_error_max_deg", ori_.max},
+          {"trajectory_steps", com_.n},
+          {"settle_com_error_mean", settle_com_.mean()},
+          {"settle_orientation_error_mean_deg", settle_ori_.mean()},
           {"mean_contacts", mean_contacts},
           {"mean_contact_variables", 3.0 * mean_contacts},
+          {"mean_sticking", static_cast<double>(sticking_sum_) / n},
           {"max_contacts", contacts_max_},
           {"min_contacts", std::max<Index>(contacts_min_, 0)},
           {"unsolved_steps", unsolved_steps_},

@@ -7,15 +7,28 @@
 /// Geometry. The trunk lies along +z (base z = 0, tip z ≈ 195), its base box [−20, 20]² × [0, 20] fixed;
 /// gravity 9810 mm/s² along −y. The cup (generate_cup, axis +z, bottom at z ∈ [0, bottom]) is turned by 180°
 /// about y so that its opening faces the base, and slid over the trunk's distal part: its bottom's inner face
-/// `tip_clearance` mm beyond the trunk's tip, its axis parallel to the trunk's and lowered so that the inner
-/// wall's top line rests on the highest trunk node under it. The cup thus hangs on the trunk as a ring on a
-/// finger, in contact from the first step (gap 0), with its barycentre below the supporting line (a stable
-/// set-up; resting it on top of the trunk is not: nothing resists its roll about the contact line).
+/// `tip_clearance` mm beyond the trunk's tip, its axis parallel to the trunk's and lowered until the inner
+/// wall (less a 0.15 mm margin) touches the highest trunk node under it. The cup thus hangs on the trunk as a
+/// ring on a finger, within the alarm distance from the first step, with its barycentre below the supporting
+/// line (a stable set-up; resting it on top of the trunk is not: nothing resists its roll about the contact line).
 ///
 /// Control: 4 controlled points on the cup (nodes nearest to the bottom's outer centre and to three points
-/// of its rim), their targets the rest positions turned by a pitch angle θ(t) about the x-parallel axis
-/// through the trunk's axis at the cup's middle (the cup tilts by up to `tilt_deg` and back); the trunk's 8
-/// published cables; Σ λn ≥ min_total_normal_force keeps the grasp.
+/// of its rim); the trunk's 8 published cables; Σ λn ≥ min_total_normal_force keeps the grasp.
+///
+/// Target trajectory (Table I's "target"). Settle phase (settle_steps): the targets are the cup's rest
+/// positions, which the loaded trunk cannot hold (the cables only shorten the trunk: lifting the cup against
+/// gravity also pulls it 2-5 mm back toward the base, and the cup swings onto its support line); ε =
+/// energy_weight keeps the QP gentle while it does (smaller ε through the settle throws the cup off: measured
+/// 1e-4 and 3e-3 both lose it). At the end of the settle phase (steady by step 40: settling 45 or 75 steps
+/// gives the same trajectory) the targets, the reference barycentre and axis are re-anchored to the held
+/// pose (anchor_after_settle), and the trajectory re-orients the cup from there, as the paper's Fig. 8 and 10
+/// start from a grasp: the rest positions turned by a pitch θ(t) about the x-parallel axis through the trunk's
+/// axis at the cup's barycentre (0 → tilt_deg → 0), with ε = tracking_energy_weight. The measures
+/// com_error_* and orientation_error_* are over this trajectory (the steps after the settle phase); the
+/// settle phase's own errors (against the unreachable rest pose) are settle_com_error_mean and
+/// settle_orientation_error_mean_deg. The default tilt lowers the cup's bottom (tilt_deg < 0): lifting it
+/// by 10° (tilt_deg = +10) leaves the top short cable slack at about 6°, beyond which the pull-only cables
+/// cannot pitch the loaded tip (measured: com 0.90 mm, orientation 1.97°; +7°: 0.49 mm, 0.76°).
 
 #include <vector>
 
@@ -42,20 +55,24 @@ std::vector<Index> trunk_base_nodes(const TetMesh& mesh);
 
 /// The trunk-cup default scenario, times in steps of dt = 0.01 s.
 struct TrunkCupScenario {
-  int settle_steps = 30;       ///< targets at the cup's rest pose while the trunk takes the load
+  int settle_steps = 45;       ///< targets at the cup's rest pose while the trunk takes the load
   int tilt_steps = 60;         ///< the pitch goes 0 → tilt_deg over these steps (smooth ramp)
   int hold_steps = 20;         ///< held at tilt_deg
   int back_steps = 60;         ///< tilt_deg → 0
   int final_steps = 30;        ///< held at 0
-  double tilt_deg = 10.0;      ///< largest pitch of the cup, degrees (+: the cup's bottom goes up)
+  double tilt_deg = -10.0;     ///< largest pitch of the cup, degrees (+: the cup's bottom goes up)
   double tip_clearance = 1.0;  ///< mm between the trunk's tip and the cup's inner bottom face
   double alarm_distance = 0.6;     ///< proximity alarm, mm (1: 37 contacts, 0.6: 28, the paper's 27; below, contacts flicker)
   double contact_distance = 0.0;   ///< mm
   bool trunk_nodes_against_cup = false;  ///< also the trunk's distal surface nodes against the cup's triangles
   bool detect_at_step_start = false;    ///< ContactDetection::StepStart (else FreePositions)
   double min_normal_force = 100.0; ///< Σ λn ≥ this, mN (the cup weighs 98 mN)
-  double energy_weight = 1e-3;     ///< ε, scaled by ‖Q‖∞ / ‖Waa‖∞ (the published 0.1 assumes SOFA's scaling by the whole W: here it lets the trunk sag)
+  double energy_weight = 1e-3;     ///< ε of the settle phase, scaled by ‖Q‖∞ / ‖Waa‖∞ (the published 0.1 assumes SOFA's scaling by the whole W: here it lets the trunk sag)
+  /// ε after the settle phase (scaled as energy_weight): the seated cup follows its targets to within ε's
+  /// steady sag (measured com error 1e-3: 3.0 mm, 1e-4: 1.0 mm, 3e-5: 0.55 mm, 1e-5: 0.86 mm, 3e-6: 0.86 mm)
+  double tracking_energy_weight = 3e-5;
   double drop_band = 10.0;         ///< mm: the cup is dropped once its barycentre is this far below its target
+  bool anchor_after_settle = true; ///< targets re-anchored to the held pose at the end of the settle phase (else the rest pose throughout)
 
   [[nodiscard]] int total_steps() const { return settle_steps + tilt_steps + hold_steps + back_steps + final_steps; }
   /// Target pitch at `step` (1-based), radians.
@@ -64,9 +81,12 @@ struct TrunkCupScenario {
 
 /// The cup (chosen, the paper gives none): E = 1000 kPa, ν = 0.3, total mass 0.01 kg, Rayleigh 0.1 each,
 /// the trunk's gravity; generate_mesh_scaled(CupParams{}, size) (1255 nodes at size 1 within 15 %).
-/// Measures: cup_dropped, com_error_mean / _std (‖cup barycentre − its target‖, mm), orientation_error_mean_deg
-/// / _std_deg (angle between the cup's axis, bottom-barycentre minus rim-barycentre, and the target's), contact
-/// counts (contact variables = 3 × contacts), unsolved steps and the largest cable shortening.
+/// Measures: cup_dropped, com_error_mean / _std / _max (‖cup barycentre − its target‖, mm),
+/// orientation_error_mean_deg / _std_deg / _max_deg (angle between the cup's axis, bottom-barycentre minus
+/// rim-barycentre, and the target's), all over the trajectory after the settle phase (trajectory_steps);
+/// settle_com_error_mean and settle_orientation_error_mean_deg over the settle phase; contact counts over all
+/// steps (contact variables = 3 × contacts), mean sticking contacts, unsolved steps and the largest cable
+/// shortening.
 class TrunkCupRobot final : public Robot {
  public:
   explicit TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario& scenario = {});
@@ -86,19 +106,29 @@ class TrunkCupRobot final : public Robot {
   /// Rotation by `pitch` (rad) about the x-parallel axis through pivot_.
   [[nodiscard]] Vec3 rotated(const Vec3& p, double pitch) const;
   void place_cup(TetMesh& cup, const TetMesh& trunk) const;
+  /// Re-anchors the rest targets, barycentre, axis and pivot to the cup's current (held) pose.
+  void anchor_targets();
 
   TrunkCupScenario scenario_;
   Vec3 pivot_ = Vec3::Zero();
   std::vector<Vec3> rest_targets_;
   Vec3 rest_barycentre_ = Vec3::Zero();
   Vec3 rest_axis_ = Vec3::UnitZ();
-  std::vector<Index> cup_bottom_, cup_rim_;
+  std::vector<Index> cup_bottom_, cup_rim_, controlled_;
   double pitch_ = 0.0;
-  // measures
+  /// Mean, standard deviation and max of one error over steps.
+  struct ErrorStat {
+    int n = 0;
+    double sum = 0.0, sq = 0.0, max = 0.0;
+    void add(double e);
+    [[nodiscard]] double mean() const;
+    [[nodiscard]] double stddev() const;
+  };
+  // measures: the trajectory (steps after the settle phase) and the settle phase apart
   int steps_ = 0;
   bool dropped_ = false;
-  double com_sum_ = 0.0, com_sq_ = 0.0, ori_sum_ = 0.0, ori_sq_ = 0.0, com_max_ = 0.0;
-  Index contacts_sum_ = 0, contacts_max_ = 0, contacts_min_ = -1;
+  ErrorStat com_, ori_, settle_com_, settle_ori_;
+  Index contacts_sum_ = 0, contacts_max_ = 0, contacts_min_ = -1, sticking_sum_ = 0;
   int unsolved_steps_ = 0;
   double max_shortening_ = 0.0;
 };

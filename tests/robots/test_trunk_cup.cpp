@@ -18,12 +18,16 @@ namespace {
 constexpr double kPaperDofs = 2127.0 + 3765.0;
 constexpr double kPaperContactVariables = 81.0;
 constexpr double kTableTolerance = 0.15;
-// The cup's barycentre must stay within 10 mm of its target on average: less than half the cup's inner radius
-// (22 mm), so a cup that slides along the trunk or swings off it fails; a cup that falls goes 100 mm and more
-// away within a few steps (measured while developing). It is not the paper's accuracy (1.34 mm, Table I): we
-// measure 6.6 mm, the trunk sagging under the cup by about 4 mm below the target that the ε-regularised QP
-// does not fully correct.
-constexpr double kComErrorBar = 10.0;  // mm
+// Settle phase (targets at the unloaded rest pose, which the loaded trunk cannot hold): the cup's barycentre
+// within 10 mm of it on average, less than half the cup's inner radius (22 mm), so a cup that slides along the
+// trunk or swings off it fails; a cup that falls goes 100 mm and more away within a few steps. Measured 4.0 mm.
+constexpr double kSettleComErrorBar = 10.0;  // mm
+// Trajectory (re-anchored at the held pose, tilted by 10°, robots/trunk_cup.hpp), against the paper's Table I
+// (1.34 mm, 2.21°): measured 0.55 ± 0.32 mm and 0.47 ± 0.29°; perturbed scenarios (settle 60 steps, tracking ε
+// 1e-4 / 1e-5 / 3e-6, alarm 0.65 mm) gave 0.36-1.01 mm and 0.34-0.93°. Bars about twice the default's
+// measure, below the paper's.
+constexpr double kComErrorBar = 1.2;           // mm
+constexpr double kOrientationErrorBar = 1.2;   // degrees
 
 /// Runs `steps` steps on the cpu backend and the pivoting QPCC (Simulation::step throws on a NaN).
 nlohmann::json run(Robot& robot, int steps) {
@@ -72,7 +76,9 @@ TEST(TrunkCupRobot, HoldsTheCupWhileSettling) {
   const nlohmann::json m = run(robot, steps);
   EXPECT_FALSE(m["cup_dropped"].get<bool>());
   EXPECT_GT(m["mean_contacts"].get<double>(), 0.0);
-  EXPECT_LT(m["com_error_mean"].get<double>(), kComErrorBar);
+  EXPECT_EQ(m["trajectory_steps"].get<int>(), 0);
+  EXPECT_LT(m["settle_com_error_mean"].get<double>(), kSettleComErrorBar);
+  EXPECT_EQ(m["unsolved_steps"].get<int>(), 0);
 }
 
 // ~15 s in Release; under the sanitizers (~10× slower) the settle-only variant above runs instead.
@@ -86,10 +92,11 @@ TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
   EXPECT_FALSE(m["cup_dropped"].get<bool>());
   EXPECT_NEAR(m["mean_contact_variables"].get<double>(), kPaperContactVariables,
               kTableTolerance * kPaperContactVariables);
+  EXPECT_EQ(m["unsolved_steps"].get<int>(), 0);
+  EXPECT_EQ(m["trajectory_steps"].get<int>(), robot->default_steps() - TrunkCupScenario{}.settle_steps);
+  EXPECT_LT(m["settle_com_error_mean"].get<double>(), kSettleComErrorBar);
   EXPECT_LT(m["com_error_mean"].get<double>(), kComErrorBar);
-  // The cup's axis stays within the largest target tilt of the target's axis on average (it re-orients with
-  // the target rather than hanging as it likes).
-  EXPECT_LT(m["orientation_error_mean_deg"].get<double>(), TrunkCupScenario{}.tilt_deg);
+  EXPECT_LT(m["orientation_error_mean_deg"].get<double>(), kOrientationErrorBar);
 }
 
 TEST(TrunkRobot, TipReachesTheCircle) {
