@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 
 #include "core/collision_mesh.hpp"
 #include "core/collision_surface.hpp"
@@ -20,6 +21,24 @@ double ms_since(Clock::time_point t0) {
 }
 
 std::optional<double> finite_or_none(double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; }
+
+/// Runs f(b) for every body b < nb, the bodies in parallel (one OpenMP thread each; nested regions inside a
+/// backend then run serially) when there are several. Every body finishes; the first body's exception, in
+/// body order, is rethrown on the calling thread. Results stay per body, so they do not depend on the threads.
+template <class F>
+void for_each_body(int nb, const F& f) {
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(nb));
+#pragma omp parallel for schedule(dynamic, 1) if (nb > 1)
+  for (int b = 0; b < nb; ++b) {
+    try {
+      f(b);
+    } catch (...) {
+      errors[static_cast<std::size_t>(b)] = std::current_exception();
+    }
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
 
 ActuatorLimits limits_of(const Actuator& a) {
   return std::visit([](const auto& act) { return ActuatorLimits(act.limits()); }, a);
@@ -121,20 +140,24 @@ void Simulation::assemble_phase(StepRecord& r) {
 
 void Simulation::free_motion_phase(StepRecord& r) {
   const int nb = scene_.num_bodies();
-  x_free_.resize(static_cast<std::size_t>(nb));
-  v_free_.resize(static_cast<std::size_t>(nb));
-  Eigen::VectorXd dv;
+  const auto nbs = static_cast<std::size_t>(nb);
+  x_free_.resize(nbs);
+  v_free_.resize(nbs);
+  dv_.resize(nbs);
+  auto t0 = Clock::now();
+  for_each_body(nb, [&](int b) { backends_[static_cast<std::size_t>(b)]->factorize(system_matrix(b)); });
+  r.ms.factorization += ms_since(t0);
+  t0 = Clock::now();
+  for_each_body(nb, [&](int b) {
+    backends_[static_cast<std::size_t>(b)]->solve(free_rhs(b), dv_[static_cast<std::size_t>(b)]);
+  });
   for (int b = 0; b < nb; ++b) {
-    auto t0 = Clock::now();
-    backends_[static_cast<std::size_t>(b)]->factorize(system_matrix(b));
-    r.ms.factorization += ms_since(t0);
-    t0 = Clock::now();
-    backends_[static_cast<std::size_t>(b)]->solve(free_rhs(b), dv);
-    check_finite(dv, "free-motion velocity change", b);
-    v_free_[static_cast<std::size_t>(b)] = v_of(b) + dv;
-    x_free_[static_cast<std::size_t>(b)] = x_of(b) + scene_.dt * v_free_[static_cast<std::size_t>(b)];
-    r.ms.free_motion += ms_since(t0);
+    const auto i = static_cast<std::size_t>(b);
+    check_finite(dv_[i], "free-motion velocity change", b);
+    v_free_[i] = v_of(b) + dv_[i];
+    x_free_[i] = x_of(b) + scene_.dt * v_free_[i];
   }
+  r.ms.free_motion += ms_since(t0);
 }
 
 void Simulation::collision_phase(StepRecord& r) {
@@ -186,13 +209,16 @@ void Simulation::rows_phase(StepRecord& r) {
 void Simulation::compliance_phase(StepRecord& r) {
   const auto t0 = Clock::now();
   const Index m = rows_.num_rows();
+  const int nb = scene_.num_bodies();
   W_.setZero(m, m);
+  W_body_.resize(static_cast<std::size_t>(nb));
+  for_each_body(nb, [&](int b) {
+    const auto i = static_cast<std::size_t>(b);
+    if (H_[i].nonZeros() > 0) backends_[i]->compliance(H_[i], W_body_[i]);
+  });
   const double h2 = scene_.dt * scene_.dt;
-  for (int b = 0; b < scene_.num_bodies(); ++b) {
-    if (H_[static_cast<std::size_t>(b)].nonZeros() == 0) continue;
-    backends_[static_cast<std::size_t>(b)]->compliance(H_[static_cast<std::size_t>(b)], W_body_);
-    W_.noalias() += h2 * W_body_;
-  }
+  for (std::size_t i = 0; i < W_body_.size(); ++i)  // summed in body order: the same W whatever the threads
+    if (H_[i].nonZeros() > 0) W_.noalias() += h2 * W_body_[i];
   r.ms.compliance = ms_since(t0);
 }
 

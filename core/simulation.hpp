@@ -102,7 +102,9 @@ class Simulation {
   ContactList contacts_;
   ContactTracker tracker_;
   std::vector<double> previous_values_;  // actuator values at the end of the previous step
-  Eigen::MatrixXd W_, W_body_;
+  Eigen::MatrixXd W_;
+  std::vector<Eigen::MatrixXd> W_body_;  // each body's H A⁻¹ Hᵀ, computed in parallel
+  std::vector<Eigen::VectorXd> dv_;      // each body's free-motion velocity change
   Index n_effector_rows_ = 0;
   int step_ = 0;
   int dump_step_ = -1;

@@ -16,7 +16,7 @@ for bin in "$stage"/all/test_gpu "$stage"/all/bench_gpu_compliance "$stage"/all/
   done
 done
 cp "${SOFTINV_SHARED_DIR:-$(pwd)/../shared}"/meshes/{trunk,wheel,bar}.vtk "$stage/all/shared/meshes/"
-tar -C "$stage" -cf - all | xz -T2 -6 > .device-carry/all.tar.xz
+tar -C "$stage" -cf - all | xz -T2 "-${XZ_LEVEL:-6}" > .device-carry/all.tar.xz
 rm -rf "$stage"
 # cuDSS (gpu-cudss) travels on its own, compressed once: .device-carry/libcudss.so.1.xz (~?? MB of 167).
 lib=$(ldd "$build/apps/softinv" | awk '/libcudss/ {print $3}')
