@@ -2,7 +2,8 @@
 # On the device machine: unpacks .device-carry/all.tar.xz (scripts/device/pack_all.sh) and runs, writing
 # logs and JSON to $OUT: the GPU equivalence tests, the compliance benchmark (every backend side by side on
 # this machine) and `softinv paper` on cpu and every GPU backend compiled in. Builds nothing.
-# Env: PAPER_STEPS (100), PAPER_TIMEOUT (s, 200), BENCH_FILTER, SKIP_PAPER=1.
+# Env: PAPER_STEPS (each robot's scenario), PAPER_TIMEOUT (s, 200), TEST_TIMEOUT (150), BENCH_TIMEOUT (200), BENCH_MIN_TIME (0.2),
+# BENCH_FILTER, SKIP_PAPER=1.
 set -uo pipefail
 out=${OUT:-/tmp/softinv-out}
 mkdir -p "$out" /tmp/softinv
@@ -29,13 +30,14 @@ export LD_LIBRARY_PATH=$dir/lib:$cuda_dirs:${LD_LIBRARY_PATH:-}
 [ -e /work/shared/meshes ] || { mkdir -p /work && ln -sfn "$dir/shared" /work/shared; }
 ldd "$dir/softinv" | grep "not found" | tee -a "$out/machine.txt"
 export OPENBLAS_NUM_THREADS=1
-timeout 150 "$dir/test_gpu" 2>&1 | tee "$out/test_gpu.log" | tail -30
-timeout 200 "$dir/bench_gpu_compliance" --benchmark_filter="${BENCH_FILTER:--Box60k/cpu-ref}" --benchmark_min_time=0.2 \
+timeout "${TEST_TIMEOUT:-150}" "$dir/test_gpu" 2>&1 | tee "$out/test_gpu.log" | tail -30
+timeout "${BENCH_TIMEOUT:-200}" "$dir/bench_gpu_compliance" --benchmark_filter="${BENCH_FILTER:--Box60k/cpu-ref}" --benchmark_min_time="${BENCH_MIN_TIME:-0.2}" \
   --benchmark_out="$out/bench_gpu.json" --benchmark_out_format=json 2>&1 | tail -30
 "$dir/softinv" backends 2>&1 | tee "$out/backends.txt"
 [ "${SKIP_PAPER:-0}" = 1 ] && exit 0
 backends=(--backend cpu --backend gpu-sparse --backend gpu-dense)
 grep -q "^gpu-cudss.*yes.*yes" "$out/backends.txt" && backends+=(--backend gpu-cudss)
+[ -n "${PAPER_STEPS:-}" ] && backends+=(--steps "$PAPER_STEPS")  # default: each robot's own scenario
 timeout "${PAPER_TIMEOUT:-200}" "$dir/softinv" paper "${backends[@]}" \
-  --steps "${PAPER_STEPS:-100}" --out /tmp/softinv/paper 2>&1 | tee "$out/paper.log" | tail -40
+  --out /tmp/softinv/paper 2>&1 | tee "$out/paper.log" | tail -40
 cp /tmp/softinv/paper/table2.md /tmp/softinv/paper/table2.json /tmp/softinv/paper/table1.md "$out/" 2>/dev/null
