@@ -1,6 +1,9 @@
 #include "core/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
+#include <optional>
 #include <cmath>
 #include <exception>
 
@@ -40,11 +43,23 @@ void for_each_body(int nb, const F& f) {
     if (e) std::rethrow_exception(e);
 }
 
+/// A status whose point satisfies its piece (finish_result downgrades any other to numerical_failure).
+bool applicable(qpcc::Status s) { return s == qpcc::Status::solved || s == qpcc::Status::local_optimum_at_pivot_limit; }
+
 ActuatorLimits limits_of(const Actuator& a) {
   return std::visit([](const auto& act) { return ActuatorLimits(act.limits()); }, a);
 }
 
 }  // namespace
+
+const char* to_string(CorrectionSource source) {
+  switch (source) {
+    case CorrectionSource::qpcc: return "qpcc";
+    case CorrectionSource::held_actuation_contacts: return "held_actuation_contacts";
+    case CorrectionSource::held_actuation_free: return "held_actuation_free";
+  }
+  return "unknown";
+}
 
 Simulation::Simulation(Scene& scene, const BackendFactory& backend, const qpcc::Solver& solver, qpcc::Settings settings)
     : scene_(scene), solver_(solver), settings_(std::move(settings)) {
@@ -76,6 +91,7 @@ Simulation::Simulation(Scene& scene, const BackendFactory& backend, const qpcc::
   for (const auto& a : scene_.actuators) {
     previous_values_.push_back(std::visit([&](const auto& act) { return act.value(x); }, a));
   }
+  applied_actuation_.setZero(static_cast<Index>(scene_.actuators.size()));
 }
 
 const SparseMatrix& Simulation::system_matrix(int b) const {
@@ -244,14 +260,67 @@ void Simulation::fill_problem() {
 void Simulation::qpcc_phase(StepRecord& r) {
   const auto t0 = Clock::now();
   fill_problem();
-  if (step_ == dump_step_) qpcc::write_problem_file(dump_path_, problem_);
+  if (step_ == dump_step_) {
+    std::optional<qpcc::WarmStart> warm;  // the replay starts where this step's solve started
+    if (settings_.warm_start && workspace_.has_previous && workspace_.previous_lambda.size() == problem_.n_variables()) {
+      warm = qpcc::WarmStart{workspace_.previous_lambda, workspace_.previous_sticking};
+    }
+    qpcc::write_problem_file(dump_path_, problem_, warm);
+  }
   solver_.solve(problem_, settings_, workspace_, result_);
-  check_finite(result_.lambda, "QPCC solution λ", -1);
   r.status = result_.status;
   r.pivots = result_.pivots;
   r.qp_iterations = result_.qp_iterations;
   r.releases = result_.releases;
+  applied_ = &result_;
+  if (!applicable(result_.status) || !result_.lambda.allFinite()) fall_back(r);
+  check_finite(applied_->lambda, "QPCC solution λ", -1);
   r.ms.qpcc = ms_since(t0);
+}
+
+Eigen::VectorXd Simulation::held_actuation() const {
+  const Index na = problem_.n_actuators;
+  Eigen::VectorXd held = applied_actuation_;
+  for (Index i = 0; i < na; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    // A stiffness actuator's λ is a change ΔE applied each step: holding its state is λ = 0.
+    if (std::holds_alternative<StiffnessActuator>(scene_.actuators[si])) held[i] = 0.0;
+    const qpcc::ActuatorLimits& l = problem_.actuators[si];
+    held[i] = std::clamp(held[i], l.force_min.value_or(-std::numeric_limits<double>::infinity()),
+                         l.force_max.value_or(std::numeric_limits<double>::infinity()));
+  }
+  return held;
+}
+
+/// The QPCC failed: the actuators keep their state (held_actuation(): the previous step's cable tensions,
+/// pressures and fingertip forces, no stiffness change, clamped to this step's force bounds) and the
+/// contacts are solved by the same QPCC solver with the actuation fixed (its displacement bounds dropped,
+/// as a displacement release does) from a Gauss-Seidel start at that actuation. If that fails too, the
+/// held actuation is applied with no contact force: the contacts may stay penetrating this step (the next
+/// step's QPCC sees the deeper gap), which is safe where a force that violates its piece is not.
+void Simulation::fall_back(StepRecord& r) {
+  const Eigen::VectorXd held = held_actuation();
+  fallback_problem_ = problem_;
+  for (std::size_t i = 0; i < fallback_problem_.actuators.size(); ++i) {
+    qpcc::ActuatorLimits& l = fallback_problem_.actuators[i];
+    l.force_min = l.force_max = held[static_cast<Index>(i)];
+    l.disp_min = l.disp_max = std::nullopt;
+  }
+  qpcc::Settings s = settings_;
+  s.initial_actuation = qpcc::InitialActuation::given;
+  s.given_actuation = held;
+  s.warm_start = false;
+  solver_.solve(fallback_problem_, s, fallback_workspace_, fallback_result_);
+  r.fallback_status = fallback_result_.status;
+  applied_ = &fallback_result_;
+  if (applicable(fallback_result_.status) && fallback_result_.lambda.allFinite()) {
+    r.correction = CorrectionSource::held_actuation_contacts;
+    return;
+  }
+  r.correction = CorrectionSource::held_actuation_free;
+  fallback_result_.lambda.setZero(problem_.n_variables());
+  fallback_result_.lambda.head(problem_.n_actuators) = held;
+  fallback_result_.sticking.assign(static_cast<std::size_t>(problem_.n_contacts), 0);
 }
 
 void Simulation::correction_phase(StepRecord& r) {
@@ -260,7 +329,7 @@ void Simulation::correction_phase(StepRecord& r) {
   const Index m = rows_.num_rows();
   // λ over all rows: effector rows carry no force.
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(m);
-  lambda.segment(n_effector_rows_, result_.lambda.size()) = result_.lambda;
+  lambda.segment(n_effector_rows_, applied_->lambda.size()) = applied_->lambda;
   const double h2 = scene_.dt * scene_.dt;
   Eigen::VectorXd dx;
   for (int b = 0; b < scene_.num_bodies(); ++b) {
@@ -277,10 +346,11 @@ void Simulation::correction_phase(StepRecord& r) {
   }
   for (Index i = 0; i < na; ++i) {
     if (auto* s = std::get_if<StiffnessActuator>(&scene_.actuators[static_cast<std::size_t>(i)])) {
-      s->apply(result_.lambda[i], scene_.deformables[static_cast<std::size_t>(s->body())]->elastic());
+      s->apply(applied_->lambda[i], scene_.deformables[static_cast<std::size_t>(s->body())]->elastic());
     }
   }
-  r.actuation = result_.lambda.head(na);
+  r.actuation = applied_->lambda.head(na);
+  applied_actuation_ = r.actuation;
   r.ms.correction = ms_since(t0);
 }
 
@@ -294,10 +364,10 @@ void Simulation::record_phase(StepRecord& r) {
     r.effector_positions.push_back(e.position(x));
     r.effector_targets.push_back(e.target());
   }
-  for (std::size_t c = 0; c < result_.sticking.size(); ++c) {
-    if (result_.sticking[c]) {
+  for (std::size_t c = 0; c < applied_->sticking.size(); ++c) {
+    if (applied_->sticking[c]) {
       ++r.sticking;
-      r.normal_force_sum += result_.lambda[problem_.n_actuators + 3 * static_cast<Index>(c)];
+      r.normal_force_sum += applied_->lambda[problem_.n_actuators + 3 * static_cast<Index>(c)];
     }
   }
   for (std::size_t i = 0; i < previous_values_.size(); ++i) previous_values_[i] = r.actuator_values[static_cast<Index>(i)];

@@ -29,6 +29,18 @@ struct PhaseTimes {
          correction = 0, step = 0;
 };
 
+/// Where the correction λ of a step came from. The loop never applies a QPCC point whose status is not
+/// solved or local_optimum_at_pivot_limit (such a point may violate its own piece: e.g. tangential
+/// forces with λn = 0, which launch the body); it falls back instead, in this order.
+enum class CorrectionSource : std::uint8_t {
+  qpcc,                     ///< the QPCC's point
+  held_actuation_contacts,  ///< fallback: actuation held (held_actuation()), the contacts by the same QPCC solver on λc alone
+  held_actuation_free,      ///< last resort: actuation held, no contact force (contacts may stay penetrating this step)
+};
+
+/// "qpcc", "held_actuation_contacts", "held_actuation_free".
+const char* to_string(CorrectionSource source);
+
 /// What one step did.
 struct StepRecord {
   int step = 0;
@@ -37,7 +49,9 @@ struct StepRecord {
   Index contacts = 0;         ///< detected contacts
   Index sticking = 0;         ///< sticking contacts in the solution
   Index constraint_rows = 0;  ///< m
-  qpcc::Status status = qpcc::Status::solved;
+  qpcc::Status status = qpcc::Status::solved;  ///< the QPCC's status (before any fallback)
+  CorrectionSource correction = CorrectionSource::qpcc;  ///< where the applied λ came from
+  qpcc::Status fallback_status = qpcc::Status::solved;   ///< the contacts-only QPCC's status, when it ran
   int pivots = 0;
   int qp_iterations = 0;
   Eigen::VectorXd actuation;       ///< (na) λa: cable tension mN, pressure kPa, ΔE kPa, fingertip force mN
@@ -80,6 +94,8 @@ class Simulation {
   void correction_phase(StepRecord& r);
   void record_phase(StepRecord& r);
   void fill_problem();
+  void fall_back(StepRecord& r);
+  [[nodiscard]] Eigen::VectorXd held_actuation() const;
   void check_finite(const Eigen::VectorXd& v, const std::string& what, int body) const;
   [[nodiscard]] const SparseMatrix& system_matrix(int body) const;
   [[nodiscard]] const Eigen::VectorXd& free_rhs(int body) const;
@@ -93,6 +109,12 @@ class Simulation {
   qpcc::Workspace workspace_;
   qpcc::Problem problem_;
   qpcc::Result result_;
+  // The fallback of a failed QPCC: its problem (actuation fixed), workspace, result; the λ applied.
+  qpcc::Problem fallback_problem_;
+  qpcc::Workspace fallback_workspace_;
+  qpcc::Result fallback_result_;
+  const qpcc::Result* applied_ = &result_;
+  Eigen::VectorXd applied_actuation_;  // (na) λa applied by the previous step (zero before the first)
   std::vector<std::unique_ptr<ComplianceBackend>> backends_;
   std::string backend_name_;
   std::vector<Eigen::VectorXd> x_free_, v_free_;

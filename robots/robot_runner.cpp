@@ -74,7 +74,7 @@ class TrajectoryWriter {
     for (std::size_t a = 0; a < robot.scene().actuators.size(); ++a) out_ << ",lambda" << a << ",delta" << a;
     out_ << ",contacts,sticking,normal_force_sum,qpcc_status,pivots";
     for (const auto& p : kPhases) out_ << ',' << p << "_ms";
-    out_ << '\n';
+    out_ << ",correction_source,fallback_status\n";
     out_.precision(10);
   }
   void write(const StepRecord& r) {
@@ -87,7 +87,8 @@ class TrajectoryWriter {
     out_ << ',' << r.contacts << ',' << r.sticking << ',' << r.normal_force_sum << ',' << qpcc::to_string(r.status) << ','
          << r.pivots;
     for (double t : phase_values(r.ms)) out_ << ',' << t;
-    out_ << '\n';
+    out_ << ',' << to_string(r.correction) << ','
+         << (r.correction == CorrectionSource::qpcc ? "" : qpcc::to_string(r.fallback_status)) << '\n';
   }
 
  private:
@@ -100,6 +101,7 @@ struct RunStats {
   double contacts_sum = 0.0, contacts_max = 0.0, error_sum = 0.0, error_max = 0.0;
   int steps = 0;
   std::map<std::string, int> status_counts;
+  std::map<std::string, int> correction_counts;  ///< where each step's λ came from (CorrectionSource)
 
   void add(const StepRecord& r) {
     ++steps;
@@ -116,6 +118,7 @@ struct RunStats {
     error_sum += err;
     error_max = std::max(error_max, err);
     ++status_counts[qpcc::to_string(r.status)];
+    ++correction_counts[to_string(r.correction)];
   }
 };
 
@@ -146,6 +149,7 @@ nlohmann::json summarize(const Robot& robot, const std::string& backend, const R
   j["tracking_error_mean"] = s.error_sum / n;
   j["tracking_error_max"] = s.error_max;
   j["qpcc_status"] = s.status_counts;
+  j["qpcc_correction"] = s.correction_counts;
   j["nan_detected"] = false;
   return j;
 }

@@ -32,7 +32,7 @@ struct PhaseStat {
 
 /// Runs and returns summary.json's object: robot, backend, steps, dt, dofs, contact_variables_mean/max,
 /// phase_ms {assembly, factorization, free_motion, collision, compliance, qpcc, correction, step} (means),
-/// phase_ms_max, tracking_error_mean/max, nan_detected, qpcc_status counts, and the robot's measures.
+/// phase_ms_max, tracking_error_mean/max, nan_detected, qpcc_status counts, qpcc_correction counts (simulation.hpp's CorrectionSource), and the robot's measures.
 /// A NaN stops the run: the summary then has nan_detected true and "error" with the message.
 nlohmann::json run_robot(Robot& robot, const RunOptions& options);
 

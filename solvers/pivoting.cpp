@@ -164,11 +164,66 @@ Index most_violated_contact(const Problem& p, const Workspace& ws, Visited& visi
   return best >= 0 ? best : closest_inactive_contact(p, ws, visited);
 }
 
+/// The repair's merit of the current piece: 0 if it is feasible, else the largest bound or row violation
+/// of its least infeasible point (+∞ on a QP failure, such as the safety cap). Solved cold (from λ = 0),
+/// so the merit is a function of the modes alone, not of the order in which they were tried.
+double piece_infeasibility(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
+  const qp::Status st = solve_piece(p, s, ws, result, false, false);
+  if (st == qp::Status::solved) return 0.0;
+  if (st == qp::Status::infeasible && std::isfinite(ws.qp_result.primal_residual)) return ws.qp_result.primal_residual;
+  return std::numeric_limits<double>::infinity();
+}
+
+/// Repair of an infeasible first piece: a best-improvement descent of piece_infeasibility over the modes
+/// one contact flip away (each not yet visited), stopped at the first feasible piece, at a local minimum
+/// of the merit, or after s.max_pivots QP solves. Returns solved (the feasible piece is the current one)
+/// or infeasible.
+///
+/// Why a full neighbourhood: on stiff contact sets few modes are feasible (the spherical robot's step
+/// 245 dump, 14 contacts all penetrating by ~0.8 mm: 3 of the 2^14 modes), and flipping the single most
+/// violated contact wandered through 50 infeasible modes without finding one; the descent reaches a
+/// feasible mode in 2 to 7 steps from the Gauss-Seidel, all-inactive and all-sticking modes there.
+qp::Status repair_modes(const Problem& p, const Settings& s, Workspace& ws, Result& result, Visited& visited) {
+  const Index nc = p.n_contacts;
+  double merit = piece_infeasibility(p, s, ws, result);
+  if (merit == 0.0) return qp::Status::solved;
+  for (int budget = s.max_pivots; budget > 0;) {
+    ws.kept_modes = ws.sticking;
+    Index best = -1;
+    double best_merit = merit;
+    for (Index i = 0; i < nc && budget > 0; ++i) {
+      if (!visited.insert(ws.kept_modes, i)) continue;
+      ws.modes = ws.kept_modes;
+      ws.modes[static_cast<std::size_t>(i)] ^= 1;
+      set_contact_modes(p, ws.modes, ws);
+      --budget;
+      const double m = piece_infeasibility(p, s, ws, result);
+      if (m == 0.0) return qp::Status::solved;
+      if (m < best_merit) best_merit = m, best = i;
+    }
+    if (best < 0) break;  // a local minimum of the merit (or the budget spent)
+    ws.modes = ws.kept_modes;
+    ws.modes[static_cast<std::size_t>(best)] ^= 1;
+    set_contact_modes(p, ws.modes, ws);
+    merit = best_merit;
+  }
+  set_contact_modes(p, ws.kept_modes, ws);
+  return qp::Status::infeasible;
+}
+
+/// A piece that the repair may still replace: infeasible, or a QP stopped by its safety cap or a failure
+/// (retried cold by repair_modes).
+bool repairable(qp::Status st) {
+  return st == qp::Status::infeasible || st == qp::Status::iteration_limit || st == qp::Status::numerical_failure;
+}
+
 /// The first piece: the Gauss-Seidel modes; if their QP is infeasible, the most violated contact is
-/// flipped (to modes not yet tried, at most max_pivots times), then the uniform modes are tried, then
-/// displacement bounds are released if that is allowed.
+/// flipped (to modes not yet tried, at most max_pivots times: cheap, and enough in most cases); if that
+/// fails, the modes are repaired by the descent of repair_modes from the Gauss-Seidel modes; then the
+/// uniform modes are tried, then displacement bounds are released if that is allowed.
 qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
   Visited visited(ws, ws.sticking.size());
+  ws.kept_modes = ws.sticking;  // the Gauss-Seidel modes
   visited.insert(ws.sticking, -1);
   qp::Status st = solve_piece(p, s, ws, result, true, false);
   for (int k = 0; k < s.max_pivots && st == qp::Status::infeasible; ++k) {
@@ -178,8 +233,15 @@ qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Resul
     flip_contact(p, i, ws);
     st = solve_piece(p, s, ws, result, true, false);
   }
-  // The repair can stall (every flip of the current modes tried): the uniform modes, all contacts
-  // inactive then all sticking, before any displacement bound is released.
+  if (repairable(st)) {
+    // A fresh record in the same storage (the flips above were chosen by another measure); the uniform
+    // modes below then skip what the descent tried.
+    Visited descent(ws, ws.sticking.size());
+    set_contact_modes(p, ws.kept_modes, ws);
+    descent.insert(ws.sticking, -1);
+    st = repair_modes(p, s, ws, result, descent);
+  }
+  // The uniform modes, all contacts inactive then all sticking, before any displacement bound is released.
   for (const std::uint8_t mode : {std::uint8_t{0}, std::uint8_t{1}}) {
     if (st != qp::Status::infeasible) break;
     ws.modes.assign(ws.sticking.size(), mode);
@@ -230,7 +292,7 @@ void PivotingSolver::solve(const Problem& problem, const Settings& settings, Wor
   prepare_pieces(problem, ws);
   const auto nc = static_cast<std::size_t>(problem.n_contacts);
   ws.candidates.reserve(nc);  // capacities for every later solve of this size: no allocation then
-  ws.visited_modes.reserve((static_cast<std::size_t>(std::max(settings.max_pivots, 0)) + 2) * ((nc + 63) / 64));
+  ws.visited_modes.reserve((static_cast<std::size_t>(std::max(settings.max_pivots, 0)) + 3) * ((nc + 63) / 64));
   initialise(problem, settings, ws, result);
   const qp::Status first = first_piece(problem, settings, ws, result);
   result.status = first == qp::Status::solved ? pivot(problem, settings, ws, result) : status_of(first);

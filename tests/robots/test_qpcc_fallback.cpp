@@ -1,0 +1,113 @@
+// The loop's handling of a QPCC that fails (core/simulation.cpp, CorrectionSource): the failed point is
+// never applied. A solver double returns `infeasible` with the kind of point such a solve leaves (large
+// tangential forces with λn = 0, which launched a body before the fallback existed) on the spherical
+// robot resting on the ground; the loop must fall back to the held actuation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "core/compliance_backend.hpp"
+#include "robots/robot_catalog.hpp"
+#include "solvers/pivoting.hpp"
+
+namespace softinv::robots {
+namespace {
+
+/// Fails the full QPCC (some actuator free) with a launching point; with fail_all also the fallback's
+/// (every actuator fixed); otherwise delegates the fixed-actuation QPCC to the pivoting solver.
+class FailingSolver final : public qpcc::Solver {
+ public:
+  explicit FailingSolver(bool fail_all) : fail_all_(fail_all) {}
+  void solve(const qpcc::Problem& p, const qpcc::Settings& s, qpcc::Workspace& ws, qpcc::Result& r) const override {
+    const bool actuation_fixed = std::all_of(p.actuators.begin(), p.actuators.end(), [](const qpcc::ActuatorLimits& l) {
+      return l.force_min && l.force_max && *l.force_min == *l.force_max;
+    });
+    if (actuation_fixed && !fail_all_) {
+      qpcc::PivotingSolver().solve(p, s, ws, r);
+      return;
+    }
+    r = qpcc::Result{};
+    r.status = qpcc::Status::infeasible;
+    r.lambda.setZero(p.n_variables());
+    r.lambda.head(p.n_actuators).setConstant(0.5);
+    for (Index i = 0; i < p.n_contacts; ++i) r.lambda[p.n_actuators + 3 * i + 1] = 2.0e4;  // 20 N tangential, λn = 0
+    r.sticking.assign(static_cast<std::size_t>(p.n_contacts), 1);
+  }
+  [[nodiscard]] const char* name() const override { return "failing"; }
+
+ private:
+  bool fail_all_;
+};
+
+/// Runs `steps` steps with the solver; returns the records and the displacement of the barycentre, mm.
+/// With `refused` (if not null): the largest contact displacement |δ| that the launching point would
+/// have made in the last step's QPCC (δ = W λ + δ_free), mm.
+std::vector<StepRecord> run(const qpcc::Solver& solver, int steps, double& max_move, double* refused = nullptr) {
+  const auto robot = make_spherical_robot({});
+  Scene& s = robot->scene();
+  const Eigen::VectorXd x0 = s.deformables.front()->x;
+  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
+  std::vector<StepRecord> records;
+  for (int k = 1; k <= steps; ++k) {
+    robot->update_targets(k, k * s.dt);
+    records.push_back(sim.step());
+  }
+  const Eigen::VectorXd d = s.deformables.front()->x - x0;
+  Vec3 mean = Vec3::Zero();
+  for (Index i = 0; i < d.size() / 3; ++i) mean += d.segment<3>(3 * i);
+  max_move = (mean / static_cast<double>(d.size() / 3)).norm();
+  if (refused) {
+    const qpcc::Problem& p = sim.last_problem();
+    qpcc::Result r;
+    solver.solve(p, {}, *std::make_unique<qpcc::Workspace>(), r);
+    const Index c0 = p.n_effector_rows + p.n_actuators;
+    const Eigen::VectorXd delta = p.delta_free + p.W.middleCols(p.n_effector_rows, p.n_variables()) * r.lambda;
+    *refused = delta.segment(c0, 3 * p.n_contacts).lpNorm<Eigen::Infinity>();
+  }
+  return records;
+}
+
+// The first 3 steps of 0.01 s: with no contact force the barycentre falls as implicit Euler's free fall,
+// h² g (1 + 2 + 3) = 5.886 mm; with the ground carrying the body it moves less (measured: 1.89 mm with
+// the pivoting QPCC, 2.04 mm with the fallback). The refused point's λ would have moved a contact by
+// ~866 mm in one step (δ = W λ + δ_free).
+constexpr double kFreeFall = 6.0 * 0.01 * 0.01 * 9810.0;  // mm
+constexpr double kLaunch = 100.0;                        // mm, far below the refused point's 866 mm
+
+TEST(QpccFallback, FailedQpccIsReplacedByTheContactsOnlySolveWithHeldActuation) {
+  const FailingSolver solver(false);
+  double max_move = 0.0;
+  double refused = 0.0;
+  const auto records = run(solver, 3, max_move, &refused);
+  EXPECT_GT(refused, kLaunch);
+  for (const StepRecord& r : records) {
+    ASSERT_GT(r.contacts, 0) << "step " << r.step;
+    EXPECT_EQ(r.status, qpcc::Status::infeasible) << "step " << r.step;  // the QPCC's own status is kept
+    EXPECT_EQ(r.correction, CorrectionSource::held_actuation_contacts) << "step " << r.step;
+    EXPECT_EQ(r.fallback_status, qpcc::Status::solved) << "step " << r.step;
+    // Held: no stiffness change, and the cavity's pressure stays at its previous (zero) value.
+    EXPECT_EQ(r.actuation.lpNorm<Eigen::Infinity>(), 0.0) << "step " << r.step;
+    EXPECT_GT(r.normal_force_sum, 0.0) << "step " << r.step;  // the ground still carries the body
+  }
+  EXPECT_LT(max_move, 0.5 * kFreeFall);
+}
+
+TEST(QpccFallback, WhenTheFallbackFailsTooNoContactForceIsApplied) {
+  const FailingSolver solver(true);
+  double max_move = 0.0;
+  const auto records = run(solver, 3, max_move);
+  for (const StepRecord& r : records) {
+    EXPECT_EQ(r.status, qpcc::Status::infeasible) << "step " << r.step;
+    EXPECT_EQ(r.correction, CorrectionSource::held_actuation_free) << "step " << r.step;
+    EXPECT_EQ(r.fallback_status, qpcc::Status::infeasible) << "step " << r.step;
+    EXPECT_EQ(r.actuation.lpNorm<Eigen::Infinity>(), 0.0) << "step " << r.step;
+    EXPECT_EQ(r.sticking, 0) << "step " << r.step;
+    EXPECT_EQ(r.normal_force_sum, 0.0) << "step " << r.step;
+  }
+  // Free fall to 2 % (measured 5.876 mm, 0.2 % below it: the body's elastic response).
+  EXPECT_NEAR(max_move, kFreeFall, 0.02 * kFreeFall);
+}
+
+}  // namespace
+}  // namespace softinv::robots
