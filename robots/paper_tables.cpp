@@ -71,11 +71,15 @@ nlohmann::json table2_entry(const PaperTable2Row& paper, const nlohmann::json& s
 
 nlohmann::json table1_entry(const nlohmann::json& s) {
   const nlohmann::json& m = s["measures"];
+  // A run that ends inside the settle phase has no trajectory to measure: its errors are null, not 0.
+  const bool measured = m.value("trajectory_steps", 0) > 0;
+  const auto error = [&](const char* key) { return measured ? nlohmann::json(m.value(key, -1.0)) : nlohmann::json(); };
   return {{"backend", s["backend"]},
-          {"com_error_mean_mm", m.value("com_error_mean", -1.0)},
-          {"com_error_std_mm", m.value("com_error_std", -1.0)},
-          {"orientation_error_mean_deg", m.value("orientation_error_mean_deg", -1.0)},
-          {"orientation_error_std_deg", m.value("orientation_error_std_deg", -1.0)},
+          {"trajectory_steps", m.value("trajectory_steps", 0)},
+          {"com_error_mean_mm", error("com_error_mean")},
+          {"com_error_std_mm", error("com_error_std")},
+          {"orientation_error_mean_deg", error("orientation_error_mean_deg")},
+          {"orientation_error_std_deg", error("orientation_error_std_deg")},
           {"cup_dropped", m.value("cup_dropped", true)},
           {"paper_com_error_mean_mm", 1.34},
           {"paper_com_error_std_mm", 0.37},
@@ -145,13 +149,20 @@ std::string table1_markdown(const nlohmann::json& table1) {
         "(paper) | cup dropped |\n|---|---|---|---|---|---|\n";
   char buf[512];
   for (const auto& r : table1) {
+    if (r["com_error_mean_mm"].is_null()) {
+      md << "| " << r["backend"].get<std::string>()
+         << " | n/a (1.34) | n/a (0.37) | n/a (2.21) | n/a (1.60) | " << (r["cup_dropped"].get<bool>() ? "yes" : "no")
+         << " |\n";
+      continue;
+    }
     std::snprintf(buf, sizeof buf, "| %s | %.3f mm (1.34) | %.3f mm (0.37) | %.3f° (2.21) | %.3f° (1.60) | %s |\n",
                   r["backend"].get<std::string>().c_str(), r["com_error_mean_mm"].get<double>(),
                   r["com_error_std_mm"].get<double>(), r["orientation_error_mean_deg"].get<double>(),
                   r["orientation_error_std_deg"].get<double>(), r["cup_dropped"].get<bool>() ? "yes" : "no");
     md << buf;
   }
-  md << "\nTarget vs simulation over the trajectory, as the paper's Table I (left half).\n";
+  md << "\nTarget vs simulation over the trajectory, as the paper's Table I (left half); n/a: the run ended "
+        "before the trajectory began (inside the settle phase).\n";
   return md.str();
 }
 
