@@ -30,7 +30,7 @@
 namespace {
 bool g_armed = false;
 std::int64_t g_allocations = 0;
-void count() {
+[[maybe_unused]] void count() {  // unused where the sanitizers own malloc
   if (g_armed) ++g_allocations;
 }
 }  // namespace
