@@ -42,6 +42,21 @@ bool WorkingSetFactor::add(const Eigen::Ref<const Eigen::VectorXd>& a, double de
   w.noalias() = Q_.topLeftCorner(n_, n_).transpose() * a;
   const double norm_a = a.norm();
   if (norm_a == 0.0 || w.tail(n_ - k_).norm() <= dependence_tolerance * norm_a) return false;
+  append_rotated();
+  return true;
+}
+
+bool WorkingSetFactor::add_unit(Index p, double dependence_tolerance) {
+  if (k_ >= n_) return false;
+  w_.head(n_) = Q_.row(p).head(n_).transpose();
+  if (w_.segment(k_, n_ - k_).norm() <= dependence_tolerance) return false;
+  append_rotated();
+  return true;
+}
+
+/// Rotates w = Qᵀ a (in w_) onto its first k + 1 entries, applying the rotations to Q and to H Z, and appends
+/// it as R's column k.
+void WorkingSetFactor::append_rotated() {
   for (Index i = n_ - 1; i > k_; --i) {
     if (w_[i] == 0.0) continue;  // unit normals and sparse rows: most rotations are identities
     const double r = std::hypot(w_[i - 1], w_[i]);
@@ -52,24 +67,6 @@ bool WorkingSetFactor::add(const Eigen::Ref<const Eigen::VectorXd>& a, double de
   }
   R_.col(k_).head(k_ + 1) = w_.head(k_ + 1);
   ++k_;
-  return true;
-}
-
-bool WorkingSetFactor::add_unit(Index p, double dependence_tolerance) {
-  if (k_ >= n_) return false;
-  w_.head(n_) = Q_.row(p).head(n_).transpose();
-  if (w_.segment(k_, n_ - k_).norm() <= dependence_tolerance) return false;
-  for (Index i = n_ - 1; i > k_; --i) {
-    if (w_[i] == 0.0) continue;
-    const double r = std::hypot(w_[i - 1], w_[i]);
-    const double c = w_[i - 1] / r, s = w_[i] / r;
-    w_[i - 1] = r;
-    w_[i] = 0.0;
-    rotate_columns(i - 1, i, c, s, true);
-  }
-  R_.col(k_).head(k_ + 1) = w_.head(k_ + 1);
-  ++k_;
-  return true;
 }
 
 void WorkingSetFactor::remove(Index j, const Eigen::Ref<const Eigen::MatrixXd>& H) {

@@ -45,6 +45,7 @@ class WorkingSetFactor {
   void least_norm(Eigen::VectorXd& r, Eigen::VectorXd& dx) const;
 
  private:
+  void append_rotated();
   void rotate_columns(Index i, Index j, double c, double s, bool hessian_too);
 
   Eigen::MatrixXd Q_, R_, HQ_;  ///< (capacity²) each, used (n × n); HQ_ holds H Q only in its columns k..n−1
