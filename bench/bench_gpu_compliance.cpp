@@ -4,6 +4,8 @@
 ///   - TrunkAndCup: the trunk (shared trunk.vtk, 2127 DoFs; a box of the same size without it) and a
 ///     cup-sized box (3675 DoFs), 50 random rows each: about 5,800 DoFs in two bodies, 100 rows;
 ///   - Box6k: one body of 6,000 DoFs, 100 rows (the size of the dense PyTorch measurements of the issue);
+///   - Box20k: one body of 19,404 DoFs, 100 rows (where the dense path meets the sparse ones: `auto`'s
+///     crossover);
 ///   - Box60k: one body of 60,858 DoFs, 100 rows (gpu-dense is left out: 30 GB dense, seconds per step).
 /// Each iteration is one step: factorize + compliance for each body, one body after the other, or (the
 /// `/threads` variants) each body on its own host thread, so that the bodies' streams overlap on the GPU.
@@ -51,6 +53,8 @@ Scene make_scene(const std::string& name) {
     scene.bodies.push_back(softinv::gpu_test::box_body(24, 6, 6, 2.0));
   } else if (name == "Box6k") {
     scene.bodies.push_back(softinv::gpu_test::box_body(19, 9, 9, 2.0));
+  } else if (name == "Box20k") {
+    scene.bodies.push_back(softinv::gpu_test::box_body(32, 13, 13, 2.0));
   } else {
     scene.bodies.push_back(softinv::gpu_test::box_body(45, 20, 20, 2.0));
   }
@@ -139,8 +143,9 @@ void bench_step(benchmark::State& state, const std::string& scene_name, BackendK
 void register_all() {
   const BackendKind all[] = {BackendKind::CpuRef, BackendKind::Cpu, BackendKind::GpuSparse,
                              BackendKind::GpuDense, BackendKind::GpuCudss};
-  for (const char* scene_name : {"TrunkAndCup", "Box6k", "Box60k"}) {
+  for (const char* scene_name : {"TrunkAndCup", "Box6k", "Box20k", "Box60k"}) {
     const bool large = std::string(scene_name) == "Box60k";
+    const bool medium = std::string(scene_name) == "Box20k";
     const bool two_bodies = std::string(scene_name) == "TrunkAndCup";
     for (const BackendKind kind : all)
       for (const bool threads : {false, true}) {
@@ -153,7 +158,7 @@ void register_all() {
               bench_step(state, scene_name, kind, threads);
             });
         b->Unit(benchmark::kMillisecond)->UseRealTime();
-        if (large) {
+        if (large || medium) {
           b->Iterations(kind == BackendKind::CpuRef ? 1 : 5);
         } else {
           b->MinTime(kind == BackendKind::CpuRef ? 0.2 : 0.5);

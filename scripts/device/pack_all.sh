@@ -1,24 +1,47 @@
 #!/usr/bin/env bash
-# Packs, for one device run, the CUDA build's test_gpu, bench_gpu_compliance and softinv binaries, the
-# non-CUDA shared libraries they need (CHOLMOD, OpenBLAS, gmsh and its OpenCASCADE libraries, ...) and the
-# shared meshes into .device-carry/ (ignored by git); scripts/device/run_all.sh uses them on the device.
-# Carry both .device-carry/all.tar.xz and, in a build with cuDSS, .device-carry/libcudss.so.1.xz.
-# Usage (repo root): scripts/device/pack_all.sh [build-dir]
+# Packs, for device runs, the CUDA build's binaries, the non-CUDA shared libraries they need (CHOLMOD,
+# OpenBLAS, gmsh and its OpenCASCADE libraries, ...), cuDSS where the build links it, and the shared meshes,
+# in two parts that each fit one call's 64 MiB carry (scripts/device/run_all.sh runs them):
+#   .device-carry/part1/libcudss.so.N.xz  cuDSS (gpu-cudss), when the build links it: its fatbins are
+#                                         compressed already, so xz keeps 62 of its 70 MB (cuDSS 0.7)
+#   .device-carry/part2/app.tar.xz        softinv, the libraries it needs (CHOLMOD, OpenBLAS, gmsh, ...), meshes
+#   .device-carry/part2/gpu.tar.xz        test_gpu, bench_gpu_compliance and the libraries only they need
+# One warm machine keeps what a call unpacked (in /tmp/softinv) for 30 s: carry part1 in one call, which
+# only unpacks it (STAGES=none), and part2 in the next, at once: `run` with carry [".device-carry/part1"],
+# then [".device-carry/part2"]. A build without cuDSS needs part2 alone.
+# Usage (repo root): scripts/device/pack_all.sh [build-dir]      Env: XZ_LEVEL (6)
 set -euo pipefail
 build=${1:-build-gpu}
 stage=$(mktemp -d)
-mkdir -p "$stage/all/lib" "$stage/all/shared/meshes" .device-carry
-cp "$build/tests/test_gpu" "$build/bench/bench_gpu_compliance" "$build/apps/softinv" "$stage/all/"
+trap 'rm -rf "$stage"' EXIT
+rm -rf .device-carry/part1 .device-carry/part2
+mkdir -p .device-carry/part1 .device-carry/part2
 skip='linux-vdso|ld-linux|libcuda|libcudss|libnvrtc|libcudart|libcublas|libcusparse|libcusolver|libnvJitLink|libc\.so|libm\.so|libpthread|libdl\.so|librt\.so'
-for bin in "$stage"/all/test_gpu "$stage"/all/bench_gpu_compliance "$stage"/all/softinv; do
-  ldd "$bin" | awk '/=>/ {print $1, $3}' | while read -r name path; do
-    [[ "$name" =~ $skip ]] || cp -L "$path" "$stage/all/lib/$name"
+# Copies into $stage/$1/all the binaries $2... and the libraries they need that $stage/gpu/all/lib lacks.
+stage_part() {
+  local part=$1 bin name path
+  shift
+  mkdir -p "$stage/$part/all/lib"
+  for bin in "$@"; do
+    cp "$bin" "$stage/$part/all/"
+    ldd "$bin" | awk '/=>/ {print $1, $3}' | while read -r name path; do
+      [[ "$name" =~ $skip ]] || [ -e "$stage/gpu/all/lib/$name" ] || cp -L "$path" "$stage/$part/all/lib/$name"
+    done
   done
-done
-cp "${SOFTINV_SHARED_DIR:-$(pwd)/../shared}"/meshes/{trunk,wheel,bar}.vtk "$stage/all/shared/meshes/"
-tar -C "$stage" -cf - all | xz -T2 "-${XZ_LEVEL:-6}" > .device-carry/all.tar.xz
-rm -rf "$stage"
-# cuDSS (gpu-cudss) travels on its own, compressed once: .device-carry/libcudss.so.1.xz (~?? MB of 167).
+}
+stage_part app "$build/apps/softinv"
+mkdir -p "$stage/app/all/shared/meshes"
+cp "${SOFTINV_SHARED_DIR:-$(pwd)/../shared}"/meshes/{trunk,wheel,bar}.vtk "$stage/app/all/shared/meshes/"
+mkdir -p "$stage/gpu/all/lib" && cp "$stage"/app/all/lib/* "$stage/gpu/all/lib/"  # what app already carries
+stage_part gpu "$build/tests/test_gpu" "$build/bench/bench_gpu_compliance"
+for name in "$stage"/app/all/lib/*; do rm -f "$stage/gpu/all/lib/$(basename "$name")"; done
+tar -C "$stage/app" -cf - all | xz -T2 "-${XZ_LEVEL:-6}" > .device-carry/part2/app.tar.xz
+tar -C "$stage/gpu" -cf - all | xz -T2 "-${XZ_LEVEL:-6}" > .device-carry/part2/gpu.tar.xz
 lib=$(ldd "$build/apps/softinv" | awk '/libcudss/ {print $3}')
-if [ -n "$lib" ] && [ ! -e .device-carry/libcudss.so.1.xz ]; then xz -9 -T2 -c "$lib" > .device-carry/libcudss.so.1.xz; fi
-ls -la .device-carry/
+if [ -n "$lib" ]; then
+  mkdir -p .device-carry/cache
+  cached=.device-carry/cache/$(basename "$lib").xz  # compressing 70 MB at -9 takes minutes: do it once
+  [ -e "$cached" ] || xz -9 -T2 -c "$lib" > "$cached"
+  cp "$cached" .device-carry/part1/
+fi
+du -ab .device-carry/part1 .device-carry/part2
