@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "solvers/gauss_seidel.hpp"
@@ -20,20 +21,13 @@ namespace {
 using softinv::qpcc::Index;
 using softinv::qpcc::Problem;
 
-struct Example {
-  Index effector_rows, actuators, contacts;
-};
+using softinv::qpcc::RandomProblemShape;
 
-/// Table II sizes (contact variables / 3 contacts), then 300 contact variables.
-constexpr Example kExamples[] = {{3, 4, 3}, {9, 21, 13}, {12, 8, 27}, {9, 9, 4}, {12, 20, 100}};
+/// Table II sizes, then 300 contact variables (softinv::qpcc::paper_shape).
+Problem make_problem(const RandomProblemShape& e, std::uint64_t seed) { return softinv::qpcc::random_problem(e, seed); }
 
-Problem make_problem(const Example& e, std::uint64_t seed) {
-  softinv::qpcc::RandomProblemShape s;
-  s.n_effector_rows = e.effector_rows;
-  s.n_actuators = e.actuators;
-  s.n_contacts = e.contacts;
-  s.contact_gap_mean = 0.3;
-  return softinv::qpcc::random_problem(s, seed);
+std::string label(const RandomProblemShape& e) {
+  return std::to_string(3 * e.n_contacts) + " contact vars, " + std::to_string(e.n_actuators) + " actuators";
 }
 
 /// The k-th step of a smooth sequence of nearby problems: δ_free drifts by ~1 % per step.
@@ -50,7 +44,7 @@ void set_counters(benchmark::State& state, double pivots, double qp_it, double s
 }
 
 void BM_QpccCold(benchmark::State& state) {
-  const Example e = kExamples[state.range(0)];
+  const RandomProblemShape e = softinv::qpcc::paper_shape(static_cast<int>(state.range(0)));
   std::vector<Problem> problems;
   for (std::uint64_t seed = 0; seed < 16; ++seed) problems.push_back(make_problem(e, 9000 + seed));
   const softinv::qpcc::PivotingSolver solver;
@@ -66,11 +60,11 @@ void BM_QpccCold(benchmark::State& state) {
     solved += r.status == softinv::qpcc::Status::solved ? 1 : 0;
   }
   set_counters(state, pivots, qp_it, solved, n);
-  state.SetLabel(std::to_string(3 * e.contacts) + " contact vars, " + std::to_string(e.actuators) + " actuators");
+  state.SetLabel(label(e));
 }
 
 void BM_QpccWarm(benchmark::State& state) {
-  const Example e = kExamples[state.range(0)];
+  const RandomProblemShape e = softinv::qpcc::paper_shape(static_cast<int>(state.range(0)));
   const Problem base = make_problem(e, 9000);
   Problem p = base;
   const softinv::qpcc::PivotingSolver solver;
@@ -88,7 +82,7 @@ void BM_QpccWarm(benchmark::State& state) {
     solved += r.status == softinv::qpcc::Status::solved ? 1 : 0;
   }
   set_counters(state, pivots, qp_it, solved, n);
-  state.SetLabel(std::to_string(3 * e.contacts) + " contact vars, " + std::to_string(e.actuators) + " actuators");
+  state.SetLabel(label(e));
 }
 
 /// The first QP piece of a problem (Gauss-Seidel modes), as the reference implementation hands to qpOASES.
@@ -102,7 +96,7 @@ void first_piece(const Problem& p, softinv::qpcc::Workspace& ws) {
 }
 
 void BM_QpPiece(benchmark::State& state) {
-  const Example e = kExamples[state.range(0)];
+  const RandomProblemShape e = softinv::qpcc::paper_shape(static_cast<int>(state.range(0)));
   const bool hot = state.range(1) != 0;
   const Problem p = make_problem(e, 9000);
   softinv::qpcc::Workspace ws;
@@ -129,8 +123,8 @@ void BM_QpPiece(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_QpccCold)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_QpccWarm)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QpccCold)->DenseRange(0, softinv::qpcc::kPaperShapeCount - 1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QpccWarm)->DenseRange(0, softinv::qpcc::kPaperShapeCount - 1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_QpPiece)->ArgsProduct({{0, 1, 2, 4}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

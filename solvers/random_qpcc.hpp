@@ -26,6 +26,20 @@ struct RandomProblemShape {
   bool displacement_bounds = true;  ///< |δa| ≤ disp_max
 };
 
+/// The sizes of the paper's four robots (Table II: effector rows, actuators, contacts = contact variables / 3,
+/// in the order circular, spherical, trunk-cup, fingers), then 300 contact variables; contact gaps of mean
+/// 0.3 mm. The benchmark's and the allocation test's problems.
+inline constexpr int kPaperShapeCount = 5;
+inline RandomProblemShape paper_shape(int k) {
+  constexpr Index sizes[kPaperShapeCount][3] = {{3, 4, 3}, {9, 21, 13}, {12, 8, 27}, {9, 9, 4}, {12, 20, 100}};
+  RandomProblemShape shape;
+  shape.n_effector_rows = sizes[k][0];
+  shape.n_actuators = sizes[k][1];
+  shape.n_contacts = sizes[k][2];
+  shape.contact_gap_mean = 0.3;
+  return shape;
+}
+
 /// A random instance; the same seed gives the same problem.
 Problem random_problem(const RandomProblemShape& shape, std::uint64_t seed);
 

@@ -71,12 +71,6 @@ namespace {
 using softinv::qpcc::Index;
 using softinv::qpcc::Problem;
 
-/// The benchmark's sizes: the paper's four robots (Table II) and 300 contact variables.
-struct Size {
-  Index effector_rows, actuators, contacts;
-};
-constexpr Size kSizes[] = {{3, 4, 3}, {9, 21, 13}, {12, 8, 27}, {9, 9, 4}, {12, 20, 100}};
-
 TEST(QpccAllocation, WarmSolveOfAnUnchangedSizeAllocatesNothing) {
   if (!SOFTINV_COUNT_ALLOCATIONS) GTEST_SKIP() << "AddressSanitizer owns malloc";
   {  // the counter itself works: an allocation while armed is seen
@@ -89,12 +83,8 @@ TEST(QpccAllocation, WarmSolveOfAnUnchangedSizeAllocatesNothing) {
     ASSERT_GT(g_allocations, 0);
   }
   const softinv::qpcc::PivotingSolver solver;
-  for (const Size& size : kSizes) {
-    softinv::qpcc::RandomProblemShape shape;
-    shape.n_effector_rows = size.effector_rows;
-    shape.n_actuators = size.actuators;
-    shape.n_contacts = size.contacts;
-    shape.contact_gap_mean = 0.3;
+  for (int k = 0; k < softinv::qpcc::kPaperShapeCount; ++k) {  // the benchmark's sizes
+    const softinv::qpcc::RandomProblemShape shape = softinv::qpcc::paper_shape(k);
     const Problem base = softinv::qpcc::random_problem(shape, 9000);
     Problem p = base;
     softinv::qpcc::Workspace ws;
@@ -109,7 +99,7 @@ TEST(QpccAllocation, WarmSolveOfAnUnchangedSizeAllocatesNothing) {
       g_armed = true;
       solver.solve(p, {}, ws, r);
       g_armed = false;
-      const std::string where = std::to_string(3 * size.contacts) + " contact variables, step " + std::to_string(step);
+      const std::string where = std::to_string(3 * shape.n_contacts) + " contact variables, step " + std::to_string(step);
       EXPECT_EQ(r.status, softinv::qpcc::Status::solved) << where;
       EXPECT_EQ(g_allocations, 0) << where;
     }
