@@ -10,8 +10,8 @@
 
 #include <cholmod.h>
 
-extern "C" void openblas_set_num_threads(int num_threads);  // OpenBLAS's own API (cblas.h)
 
+#include "core/blas_threads.hpp"
 #include "core/errors.hpp"
 #include "cpu/backend_checks.hpp"
 #include "cpu/permuted_lower_triangle.hpp"
@@ -144,6 +144,7 @@ class CholmodBackend final : public ComplianceBackend {
   PermutedLowerTriangle lower_;  // tril(P A Pᵀ), refilled every step
   cholmod_factor* L_ = nullptr;
   Index n_ = 0;
+  double factor_flops_ = 0.0;       // of the analysed factor (CHOLMOD's count)
   std::vector<int> outer_, inner_;  // the analysed pattern
   bool factorized_ = false;
 };
@@ -162,6 +163,7 @@ void CholmodBackend::analyze(const SparseMatrix& A) {
   common_.check("cholmod_analyze");
   if (L_ == nullptr) throw NumericalError("cpu (CHOLMOD): cholmod_analyze returned no factor");
   n_ = A.rows();
+  factor_flops_ = common_.get()->fl;
   outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + n_ + 1);
   inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
   lower_.analyze(A, static_cast<const int*>(L_->Perm));
@@ -192,6 +194,7 @@ void CholmodBackend::factorize(const SparseMatrix& A) {
   double no_shift[2] = {0.0, 0.0};
   {
     const SerialOpenMpScope serial;  // CHOLMOD's own 4-thread regions (see serial_openmp_scope.hpp)
+    const BlasThreadsScope blas(blas_threads_for(factor_flops_, omp_get_max_threads()));
     cholmod_super_numeric(lower_.get(), nullptr, no_shift, L_, common_.get());
   }
   common_.check("cholmod_super_numeric");
@@ -244,21 +247,10 @@ void CholmodBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
   timings_.compliance_ms = clock.ms();
 }
 
-/// OpenBLAS runs CHOLMOD's supernodal kernels. Its threads only pay off on supernodes far larger than a
-/// soft robot's (hundreds of columns); on shared cores they made the factorisation 2-100x slower. Unless
-/// the user sets OPENBLAS_NUM_THREADS, the backend runs BLAS on one thread (and parallelises itself with
-/// OpenMP across blocks of rows and across bodies).
-void single_threaded_blas_unless_asked() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) openblas_set_num_threads(1);
-  });
-}
-
 }  // namespace
 
 std::unique_ptr<ComplianceBackend> make_cholmod_backend(const CholmodOptions& options) {
-  single_threaded_blas_unless_asked();
+  single_threaded_blas_unless_asked();  // BLAS threads only where they pay (core/blas_threads.hpp)
   return std::make_unique<CholmodBackend>(options);
 }
 
