@@ -4,6 +4,8 @@
 # to $OUT, the stages in STAGES whose binaries are there:
 #   test     the GPU equivalence tests (test_gpu)
 #   bench    the compliance benchmark, every backend side by side on this machine (bench_gpu_compliance)
+#   blas1    the CHOLMOD-based rows of the 60k box again with OPENBLAS_NUM_THREADS=1 (the policy before
+#            core/blas_threads.hpp), into bench_gpu_blas1.json
 #   paper    `softinv paper` on cpu and every GPU backend usable here (each robot's full scenario)
 #   scaling  paper/scaling.sh on the GPU backends (sizes 1..32), into $OUT/scaling.tar.xz
 # Builds nothing. Env: STAGES ("test bench paper"), TEST_TIMEOUT (150 s), BENCH_TIMEOUT (200), BENCH_MIN_TIME
@@ -49,6 +51,10 @@ if has bench bench_gpu_compliance; then
   timeout "${BENCH_TIMEOUT:-200}" "$dir/bench_gpu_compliance" --benchmark_filter="${BENCH_FILTER:--Box60k/cpu-ref}" \
     --benchmark_min_time="${BENCH_MIN_TIME:-0.2}" --benchmark_out="$out/bench_gpu.json" \
     --benchmark_out_format=json 2>&1 | tee "$out/bench_gpu.log" | tail -40
+fi
+if has blas1 bench_gpu_compliance; then
+  OPENBLAS_NUM_THREADS=1 timeout "${BLAS1_TIMEOUT:-90}" "$dir/bench_gpu_compliance" --benchmark_filter='Box60k/(cpu|gpu-sparse)$' \
+    --benchmark_out="$out/bench_gpu_blas1.json" --benchmark_out_format=json 2>&1 | tail -6
 fi
 [ -x "$dir/softinv" ] || exit 0
 "$dir/softinv" backends 2>&1 | tee "$out/backends.txt"
