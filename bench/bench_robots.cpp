@@ -430,7 +430,8 @@ void register_all(const SuiteOptions& o) {
       const std::string why_not = unusable_reason(backend);
       for (int size : o.sizes) {
         for (const auto& [phase, fn] : phases) {
-          const std::string name = robot + "/" + backend + "/" + phase;
+          std::string name = robot;
+          name.append("/").append(backend).append("/").append(phase);
           const Case c{robot_kind, kind, size};
           benchmark::RegisterBenchmark(name.c_str(), [c, why_not, fn = fn](benchmark::State& state) {
             if (!why_not.empty()) return state.SkipWithError(why_not.c_str());

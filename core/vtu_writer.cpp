@@ -110,7 +110,7 @@ std::filesystem::path PvdWriter::write_step(double time, const Eigen::MatrixX3d&
   char index[16];
   std::snprintf(index, sizeof(index), "_%06zu.vtu", steps_.size());
   const std::string name = pvd_path_.stem().string() + index;
-  const std::filesystem::path vtu = pvd_path_.parent_path() / name;
+  std::filesystem::path vtu = pvd_path_.parent_path() / name;
   write_vtu(vtu, X, T, fields);
   steps_.emplace_back(time, name);
   write_collection();

@@ -36,10 +36,11 @@ void check_vector(const Eigen::VectorXd& v, Index expected, const std::string& w
   if (v.size() != expected)
     throw InvalidArgument(who + ": expected " + what + " of size " + std::to_string(expected) + ", got " +
                           std::to_string(v.size()));
-  for (Index i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]))
-      throw NumericalError(who + ": expected finite entries in " + what + ", got " + std::to_string(v[i]) +
-                           " at " + std::to_string(i));
+  Index bad = 0;
+  while (bad < v.size() && std::isfinite(v[bad])) ++bad;
+  if (bad < v.size())
+    throw NumericalError(who + ": expected finite entries in " + what + ", got " + std::to_string(v[bad]) +
+                         " at " + std::to_string(bad));
 }
 
 }  // namespace softinv::cpu
