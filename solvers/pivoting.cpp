@@ -78,26 +78,31 @@ void initial_actuation(const Problem& p, const Settings& s, Workspace& ws, bool 
   }
 }
 
-/// Gauss-Seidel modes and the start point of the first piece (with the previous working set when warm).
-void initialise(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
-  const bool warm = s.warm_start && ws.has_previous;
-  const Index na = p.n_actuators, nc = p.n_contacts;
-  initial_actuation(p, s, ws, warm);
-  if (warm) ws.lambda_c = ws.previous_lambda.tail(3 * nc);
-  else ws.lambda_c.setZero(3 * nc);
-  const GaussSeidelStats gs = gauss_seidel_contacts(p, ws.actuation, ws.lambda_c, ws.modes, s.gauss_seidel_sweeps,
-                                                    s.gauss_seidel_tolerance, ws.contact_inverse);
-  result.gauss_seidel_sweeps = gs.sweeps;
-  set_contact_modes(p, ws.modes, ws);
-  ws.qp_result.x.resize(na + 3 * nc);
+/// The start of the first piece: the initialisation's point [λa; λc], with the previous solve's QP working
+/// set as the preferred one when with_working_set, else none.
+void start_point(Workspace& ws, bool with_working_set) {
+  ws.qp_result.x.resize(ws.actuation.size() + ws.lambda_c.size());
   ws.qp_result.x << ws.actuation, ws.lambda_c;
-  if (warm) {
+  if (with_working_set) {
     ws.qp_result.row_state = ws.previous_row_state;
     ws.qp_result.bound_state = ws.previous_bound_state;
   } else {
     ws.qp_result.row_state.clear();
     ws.qp_result.bound_state.clear();
   }
+}
+
+/// Gauss-Seidel modes and the start point of the first piece (with the previous working set when warm).
+void initialise(const Problem& p, const Settings& s, Workspace& ws, Result& result, bool warm) {
+  const Index nc = p.n_contacts;
+  initial_actuation(p, s, ws, warm);
+  if (warm) ws.lambda_c = ws.previous_lambda.tail(3 * nc);
+  else ws.lambda_c.setZero(3 * nc);
+  const GaussSeidelStats gs = gauss_seidel_contacts(p, ws.actuation, ws.lambda_c, ws.modes, s.gauss_seidel_sweeps,
+                                                    s.gauss_seidel_tolerance, ws.contact_inverse);
+  result.gauss_seidel_sweeps += gs.sweeps;
+  set_contact_modes(p, ws.modes, ws);
+  start_point(ws, warm);
 }
 
 /// Contacts whose bound is active in the working set with a positive dual, by decreasing dual.
@@ -217,15 +222,23 @@ bool repairable(qp::Status st) {
   return st == qp::Status::infeasible || st == qp::Status::iteration_limit || st == qp::Status::numerical_failure;
 }
 
-/// The first piece: the Gauss-Seidel modes; if their QP is infeasible, the most violated contact is
+/// The first piece: the Gauss-Seidel modes (from the previous working set when warm, then without it if
+/// that fails); if their QP is infeasible, the most violated contact is
 /// flipped (to modes not yet tried, at most max_pivots times: cheap, and enough in most cases); if that
 /// fails, the modes are repaired by the descent of repair_modes from the Gauss-Seidel modes; then the
 /// uniform modes are tried, then displacement bounds are released if that is allowed.
-qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
+qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Result& result, bool warm) {
   Visited visited(ws, ws.sticking.size());
   ws.kept_modes = ws.sticking;  // the Gauss-Seidel modes
   visited.insert(ws.sticking, -1);
   qp::Status st = solve_piece(p, s, ws, result, true, false);
+  if (warm && st != qp::Status::solved && !ws.previous_row_state.empty()) {
+    // The previous step's working set is a hint for a piece near the previous solution. Where it fails,
+    // the piece is solved again from the start point alone, so that the least infeasible point that
+    // steers the repair below does not depend on the previous step's working set.
+    start_point(ws, false);
+    st = solve_piece(p, s, ws, result, true, false);
+  }
   for (int k = 0; k < s.max_pivots && st == qp::Status::infeasible; ++k) {
     const Index i = most_violated_contact(p, ws, visited);
     if (i < 0) break;
@@ -284,6 +297,17 @@ Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result)
   }
 }
 
+/// One attempt: the initialisation (warm or cold), the first piece, the pivots, the result.
+void attempt(const Problem& problem, const Settings& settings, Workspace& ws, Result& result, bool warm) {
+  initialise(problem, settings, ws, result, warm);
+  const qp::Status first = first_piece(problem, settings, ws, result, warm);
+  result.status = first == qp::Status::solved ? pivot(problem, settings, ws, result) : status_of(first);
+  finish_result(problem, ws, result);
+}
+
+/// Whether the point of a solve may be applied.
+bool usable(Status s) { return s == Status::solved || s == Status::local_optimum_at_pivot_limit; }
+
 }  // namespace
 
 void PivotingSolver::solve(const Problem& problem, const Settings& settings, Workspace& ws, Result& result) const {
@@ -293,10 +317,17 @@ void PivotingSolver::solve(const Problem& problem, const Settings& settings, Wor
   const auto nc = static_cast<std::size_t>(problem.n_contacts);
   ws.candidates.reserve(nc);  // capacities for every later solve of this size: no allocation then
   ws.visited_modes.reserve((static_cast<std::size_t>(std::max(settings.max_pivots, 0)) + 3) * ((nc + 63) / 64));
-  initialise(problem, settings, ws, result);
-  const qp::Status first = first_piece(problem, settings, ws, result);
-  result.status = first == qp::Status::solved ? pivot(problem, settings, ws, result) : status_of(first);
-  finish_result(problem, ws, result);
+  const bool warm = settings.warm_start && ws.has_previous;
+  attempt(problem, settings, ws, result, warm);
+  if (warm && !usable(result.status)) {
+    // A warm start must not lose what a cold solve finds: the same solve again as from a fresh workspace
+    // (prepare_pieces also undoes the warm attempt's displacement releases).
+    ++result.cold_restarts;
+    result.pivots = 0;  // the pivot limit applies to the cold attempt alone
+    result.releases.clear();
+    prepare_pieces(problem, ws);
+    attempt(problem, settings, ws, result, false);
+  }
   result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 

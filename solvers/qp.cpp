@@ -31,6 +31,14 @@ constexpr double kDependenceEps = 1e-10;
 /// The gradient and the row values, updated along each step, are recomputed exactly this often
 /// (iterations): it bounds the drift of the updates at a cost of one O(n²) product per period.
 constexpr int kRefreshPeriod = 16;
+/// After this many consecutive steps that leave x where it is (a degenerate point: the blocking
+/// constraint is met at step length 0), the multiplier to drop is chosen by Bland's smallest-index rule
+/// instead of the most violated one, until a step moves x again. The ratio test takes the first of equal
+/// step lengths in the same fixed order (bounds by variable, then rows), so both choices then follow one
+/// order and the iteration cannot cycle among the working sets of that point. (With the most violated
+/// multiplier, the phase 1 of a warm-started trunk-cup QPCC piece, 564 contact variables, went round 15
+/// working sets of one vertex until the safety cap: 11,550 iterations.)
+constexpr int kBlandAfter = 20;
 
 void check_sizes(const Problem& p) {
   const Index n = p.H.rows();
@@ -88,6 +96,7 @@ class ActiveSet {
   Result& r_;
   double dual_tol_ = 0, curvature_tol_ = 0;
   bool ray_ = false, zero_hessian_ = false;
+  int stalled_ = 0;  ///< consecutive steps that did not move x (kBlandAfter)
   Index nf_ = 0;  ///< free variables
 };
 
@@ -107,6 +116,7 @@ void ActiveSet::prepare() {
   const auto nf = static_cast<Index>(ws_.free_vars.size());
   zero_hessian_ = n == 0 || p_.H.lpNorm<Eigen::Infinity>() == 0.0;
   nf_ = nf;
+  stalled_ = 0;
   // Storage at the capacity n (the free count changes with the contact modes): no allocation then.
   if (ws_.HF.rows() != n) ws_.HF.resize(n, n);
   if (ws_.CT.rows() != n || ws_.CT.cols() != m) ws_.CT.resize(n, m);
@@ -348,6 +358,8 @@ void ActiveSet::take_step() {
     r_.status = Status::unbounded;
     return;
   }
+  const double xs = r_.x.size() ? r_.x.lpNorm<Eigen::Infinity>() : 0.0;
+  stalled_ = alpha * pn > std::numeric_limits<double>::epsilon() * xs ? 0 : stalled_ + 1;
   move(alpha);
   if (!blocked) return;
   if (is_row(block)) {
@@ -359,14 +371,16 @@ void ActiveSet::take_step() {
   if (!add_bound(b, block_state)) ws_.ignored[static_cast<std::size_t>(m + j)] = 1;
 }
 
-/// Multipliers of the working set at a stationary point; drops the most violated. False: optimal.
+/// Multipliers of the working set at a stationary point; drops the most violated (at a degenerate point,
+/// kBlandAfter, the violated one of smallest index). False: optimal.
 bool ActiveSet::drop_violated_multiplier() {
-  const Index k = ws_.factor.k();
+  const Index k = ws_.factor.k(), n = p_.H.rows();
   r_.y.setZero(p_.C.rows());
-  r_.z.setZero(p_.H.rows());
+  r_.z.setZero(n);
   ws_.factor.range_solve(grad_free(), ws_.tmp, ws_.mu);
+  const bool bland = stalled_ >= kBlandAfter;
   double worst = dual_tol_;
-  Index drop = -1;
+  Index drop = -1, drop_key = std::numeric_limits<Index>::max();
   for (Index c = 0; c < k; ++c) {
     const Index e = ws_.working[static_cast<std::size_t>(c)];
     const double mu = ws_.mu[c];
@@ -381,7 +395,8 @@ bool ActiveSet::drop_violated_multiplier() {
       st = r_.bound_state[static_cast<std::size_t>(var_of(e))];
     }
     const double v = st == Active::lower ? -mu * scale : (st == Active::upper ? mu * scale : 0.0);
-    if (v > worst) worst = v, drop = c;
+    const Index key = is_row(e) ? n + e : var_of(e);  // the ratio test's order: bounds, then rows
+    if (v > dual_tol_ && (bland ? key < drop_key : v > worst)) worst = v, drop = c, drop_key = key;
   }
   if (drop < 0) return false;
   const Index e = ws_.working[static_cast<std::size_t>(drop)];

@@ -133,7 +133,7 @@ qp::Status solve_piece(const Problem& problem, const Settings& settings, Workspa
 
 void reset_result(Result& result) {
   result.status = Status::numerical_failure;
-  result.pivots = result.qp_solves = result.qp_iterations = result.gauss_seidel_sweeps = 0;
+  result.pivots = result.qp_solves = result.qp_iterations = result.gauss_seidel_sweeps = result.cold_restarts = 0;
   result.releases.clear();
 }
 

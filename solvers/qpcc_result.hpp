@@ -40,6 +40,11 @@ struct Result {
   int qp_solves = 0;                   ///< QP pieces solved (rejected pivots included)
   int qp_iterations = 0;               ///< working-set changes over every QP piece
   int gauss_seidel_sweeps = 0;         ///< sweeps of the initialisation
+  /// 1 when the warm-started attempt (Settings::warm_start with a previous solution) ended neither solved
+  /// nor at the pivot limit and the problem was solved again from a cold start, as from a fresh
+  /// Workspace; the result is then the cold attempt's (pivots too), and qp_solves, qp_iterations and
+  /// gauss_seidel_sweeps add both attempts
+  int cold_restarts = 0;
   double objective = 0.0;              ///< f(λ)
   double primal_residual = 0.0;        ///< max bound or row violation of the final QP
   double dual_residual = 0.0;          ///< ‖∇ − Cᵀ y − z‖∞ of the final QP
