@@ -88,7 +88,7 @@ def fig_scaling(bench_files, out):
             if b.get("run_type") == "aggregate" or "dofs" not in b or b.get("error_occurred"):
                 continue
             name = b["name"]
-            backend = next((p for p in name.split("/") if p in ("cpu-ref", "cpu", "gpu-sparse", "gpu-dense")), None)
+            backend = next((p for p in name.split("/") if p in ("cpu-ref", "cpu", "gpu-sparse", "gpu-dense", "gpu-cudss")), None)
             if backend is None or b.get("rows", 100) != 100:
                 continue
             for phase in ("factor_ms", "W_ms"):
