@@ -5,7 +5,7 @@
 #   .device-carry/part1/libcudss.so.N.xz  cuDSS (gpu-cudss), when the build links it: its fatbins are
 #                                         compressed already, so xz keeps 62 of its 70 MB (cuDSS 0.7)
 #   .device-carry/part2/app.tar.xz        softinv, the libraries it needs (CHOLMOD, OpenBLAS, gmsh, ...), meshes
-#   .device-carry/part2/gpu.tar.xz        test_gpu, bench_gpu_compliance and the libraries only they need
+#   .device-carry/part2/gpu.tar.xz        test_gpu, test_cpu, bench_gpu_compliance, the libraries only they need
 # One warm machine keeps what a call unpacked (in /tmp/softinv) for 30 s: carry part1 in one call, which
 # only unpacks it (STAGES=none), and part2 in the next, at once: `run` with carry [".device-carry/part1"],
 # then [".device-carry/part2"]. A build without cuDSS needs part2 alone.
@@ -33,7 +33,7 @@ stage_part app "$build/apps/softinv"
 mkdir -p "$stage/app/all/shared/meshes"
 cp "${SOFTINV_SHARED_DIR:-$(pwd)/../shared}"/meshes/{trunk,wheel,bar}.vtk "$stage/app/all/shared/meshes/"
 mkdir -p "$stage/gpu/all/lib" && cp "$stage"/app/all/lib/* "$stage/gpu/all/lib/"  # what app already carries
-stage_part gpu "$build/tests/test_gpu" "$build/bench/bench_gpu_compliance"
+stage_part gpu "$build/tests/test_gpu" "$build/tests/test_cpu" "$build/bench/bench_gpu_compliance"
 for name in "$stage"/app/all/lib/*; do rm -f "$stage/gpu/all/lib/$(basename "$name")"; done
 tar -C "$stage/app" -cf - all | xz -T2 "-${XZ_LEVEL:-6}" > .device-carry/part2/app.tar.xz
 tar -C "$stage/gpu" -cf - all | xz -T2 "-${XZ_LEVEL:-6}" > .device-carry/part2/gpu.tar.xz

@@ -2,7 +2,7 @@
 # On the device machine: unpacks what scripts/device/pack_all.sh packed (the parts carried in this call;
 # those of an earlier call on the same warm machine stay in /tmp/softinv) and runs, writing logs and JSON
 # to $OUT, the stages in STAGES whose binaries are there:
-#   test     the GPU equivalence tests (test_gpu)
+#   test     the GPU equivalence tests (test_gpu) and auto's choice with a GPU (test_cpu BackendFactory*)
 #   bench    the compliance benchmark, every backend side by side on this machine (bench_gpu_compliance)
 #   blas1    the CHOLMOD-based rows of the 60k box again with OPENBLAS_NUM_THREADS=1 (the policy before
 #            core/blas_threads.hpp), into bench_gpu_blas1.json
@@ -46,6 +46,7 @@ for bin in test_gpu bench_gpu_compliance softinv; do
 done
 if has test test_gpu; then
   timeout "${TEST_TIMEOUT:-150}" "$dir/test_gpu" 2>&1 | tee "$out/test_gpu.log" | tail -30
+  [ -x "$dir/test_cpu" ] && "$dir/test_cpu" --gtest_filter='BackendFactory*' 2>&1 | tee -a "$out/test_gpu.log" | tail -4
 fi
 if has bench bench_gpu_compliance; then
   timeout "${BENCH_TIMEOUT:-200}" "$dir/bench_gpu_compliance" --benchmark_filter="${BENCH_FILTER:--Box60k/cpu-ref}" \

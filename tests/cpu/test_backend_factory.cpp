@@ -1,0 +1,44 @@
+/// @file test_backend_factory.cpp
+/// Backends by name and `auto`'s choice (cpu/backend_factory.cpp): what each name creates, and that `auto`
+/// falls back to `cpu` without a usable GPU and otherwise picks by the body's size.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/compliance_backend.hpp"
+#include "core/errors.hpp"
+#include "core/gpu_backends.hpp"
+
+namespace softinv {
+namespace {
+
+TEST(BackendFactory, NamesRoundTripAndUnknownNamesAreRejected) {
+  for (const char* name : {"cpu-ref", "cpu", "gpu-sparse", "gpu-dense", "gpu-cudss", "auto"})
+    EXPECT_EQ(backend_kind_name(parse_backend_kind(name)), name);
+  try {
+    (void)parse_backend_kind("gpu");
+    FAIL() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("gpu-dense"), std::string::npos) << e.what();  // lists the valid names
+  }
+  EXPECT_EQ(make_backend(BackendKind::CpuRef)->name(), "cpu-ref");
+  EXPECT_EQ(make_backend(BackendKind::Cpu)->name(), "cpu");
+}
+
+TEST(BackendFactory, AutoPicksCpuWithoutGpuElseByBodySize) {
+  std::string why;
+  if (!gpu::device_available(&why)) {
+    for (const Index dofs : {Index{0}, Index{3000}, Index{60000}})
+      EXPECT_EQ(make_backend(BackendKind::Auto, dofs)->name(), "cpu") << dofs << " DoFs, " << why;
+    return;
+  }
+  EXPECT_EQ(make_backend(BackendKind::Auto, 3000)->name(), "gpu-dense");    // the trunk's or the cup's size
+  EXPECT_EQ(make_backend(BackendKind::Auto, 12000)->name(), "gpu-dense");   // the threshold itself
+  const std::string sparse = gpu::cudss_compiled() ? "gpu-cudss" : "gpu-sparse";
+  EXPECT_EQ(make_backend(BackendKind::Auto, 12001)->name(), sparse);
+  EXPECT_EQ(make_backend(BackendKind::Auto, 60000)->name(), sparse);
+}
+
+}  // namespace
+}  // namespace softinv
