@@ -154,7 +154,8 @@ TEST(CircularRobot, ReferenceMeshHasTheReferenceDofs) {
   EXPECT_EQ(robot->scene().num_dofs(), 2238);
   // 18 angles × 2 edges; nearest nodes may coincide on a coarse rim, never more.
   const CircularScenario defaults;
-  const auto most = static_cast<std::size_t>(defaults.collision_sectors * defaults.collision_levels);
+  const auto most =
+      static_cast<std::size_t>(defaults.collision_sectors) * static_cast<std::size_t>(defaults.collision_levels);
   EXPECT_LE(robot->scene().plane_contacts.front().nodes.size(), most);
   EXPECT_GE(robot->scene().plane_contacts.front().nodes.size(), most / 2);
 }

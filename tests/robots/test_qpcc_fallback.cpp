@@ -56,7 +56,7 @@ std::vector<StepRecord> run(const qpcc::Solver& solver, int steps, double& max_m
   const Eigen::VectorXd d = s.deformables.front()->x - x0;
   Vec3 mean = Vec3::Zero();
   for (Index i = 0; i < d.size() / 3; ++i) mean += d.segment<3>(3 * i);
-  max_move = (mean / static_cast<double>(d.size() / 3)).norm();
+  max_move = (mean / (static_cast<double>(d.size()) / 3.0)).norm();
   if (refused) {
     const qpcc::Problem& p = sim.last_problem();
     qpcc::Result r;

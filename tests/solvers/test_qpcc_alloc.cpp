@@ -37,10 +37,14 @@ std::int64_t g_allocations = 0;
 
 #if SOFTINV_COUNT_ALLOCATIONS
 extern "C" {
+// glibc's own allocator entry points, which the counting replacements below forward to: reserved names by
+// design, hence the NOLINTs.
+// NOLINTBEGIN(bugprone-reserved-identifier,readability-identifier-naming)
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
 void* __libc_realloc(void* p, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
+// NOLINTEND(bugprone-reserved-identifier,readability-identifier-naming)
 
 void* malloc(std::size_t size) {
   count();

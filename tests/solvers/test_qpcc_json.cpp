@@ -100,7 +100,7 @@ TEST(QpccJson, MalformedFieldsAreNamed) {
   EXPECT_NE(error_with("format", "softinv-qpcc-0").find("format"), std::string::npos);
   EXPECT_NE(error_with("W", nlohmann::json::array()).find("\"W\""), std::string::npos);
   EXPECT_NE(error_with("delta_free", nlohmann::json::array({1.0})).find("delta_free"), std::string::npos);
-  EXPECT_NE(error_with("n_contacts", 3).find("W"), std::string::npos);  // inconsistent sizes
+  EXPECT_NE(error_with("n_contacts", 3).find('W'), std::string::npos);  // inconsistent sizes
   EXPECT_NE(error_with("n_actuators", -1).find("n_actuators"), std::string::npos);
   EXPECT_NE(error_with("energy_weight", "small").find("energy_weight"), std::string::npos);
   EXPECT_NE(error_with("actuators", nlohmann::json::array()).find("actuators"), std::string::npos);
