@@ -21,12 +21,14 @@ struct QpccOptions {
   std::string solver = "pivoting";
   std::string out;
   int max_pivots = qpcc::Settings{}.max_pivots;
+  double max_time_ms = qpcc::Settings{}.max_time_ms;
 };
 
 void run_qpcc(const QpccOptions& o) {
   const qpcc::ProblemFile file = qpcc::read_problem_file(o.problem);
   qpcc::Settings settings;
   settings.max_pivots = o.max_pivots;
+  settings.max_time_ms = o.max_time_ms;
   qpcc::Workspace workspace;
   if (file.warm_start) qpcc::apply_warm_start(file.problem, *file.warm_start, workspace);
   std::unique_ptr<qpcc::Solver> solver;
@@ -51,6 +53,8 @@ void add_qpcc_command(CLI::App& app) {
       ->check(CLI::IsMember({"pivoting", "enumerate"}));
   cmd->add_option("--out", options->out, "Result file (JSON); printed to stdout when absent");
   cmd->add_option("--max-pivots", options->max_pivots, "Pivot limit of the pivoting solver")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--max-time-ms", options->max_time_ms, "Time budget of the pivoting solver, ms (0: none)")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([options] { run_qpcc(*options); });
 }
 

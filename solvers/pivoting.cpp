@@ -192,11 +192,12 @@ qp::Status repair_modes(const Problem& p, const Settings& s, Workspace& ws, Resu
   const Index nc = p.n_contacts;
   double merit = piece_infeasibility(p, s, ws, result);
   if (merit == 0.0) return qp::Status::solved;
-  for (int budget = s.max_pivots; budget > 0;) {
+  for (int budget = s.max_pivots; budget > 0 && !ws.past_deadline();) {
     ws.kept_modes = ws.sticking;
     Index best = -1;
     double best_merit = merit;
     for (Index i = 0; i < nc && budget > 0; ++i) {
+      if (ws.past_deadline()) break;
       if (!visited.insert(ws.kept_modes, i)) continue;
       ws.modes = ws.kept_modes;
       ws.modes[static_cast<std::size_t>(i)] ^= 1;
@@ -206,7 +207,7 @@ qp::Status repair_modes(const Problem& p, const Settings& s, Workspace& ws, Resu
       if (m == 0.0) return qp::Status::solved;
       if (m < best_merit) best_merit = m, best = i;
     }
-    if (best < 0) break;  // a local minimum of the merit (or the budget spent)
+    if (best < 0 || ws.timed_out) break;  // a local minimum of the merit (or the budget or the time spent)
     ws.modes = ws.kept_modes;
     ws.modes[static_cast<std::size_t>(best)] ^= 1;
     set_contact_modes(p, ws.modes, ws);
@@ -239,14 +240,14 @@ qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Resul
     start_point(ws, false);
     st = solve_piece(p, s, ws, result, true, false);
   }
-  for (int k = 0; k < s.max_pivots && st == qp::Status::infeasible; ++k) {
+  for (int k = 0; k < s.max_pivots && st == qp::Status::infeasible && !ws.past_deadline(); ++k) {
     const Index i = most_violated_contact(p, ws, visited);
     if (i < 0) break;
     visited.insert(ws.sticking, i);
     flip_contact(p, i, ws);
     st = solve_piece(p, s, ws, result, true, false);
   }
-  if (repairable(st)) {
+  if (repairable(st) && !ws.past_deadline()) {
     // A fresh record in the same storage (the flips above were chosen by another measure); the uniform
     // modes below then skip what the descent tried.
     Visited descent(ws, ws.sticking.size());
@@ -256,13 +257,13 @@ qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Resul
   }
   // The uniform modes, all contacts inactive then all sticking, before any displacement bound is released.
   for (const std::uint8_t mode : {std::uint8_t{0}, std::uint8_t{1}}) {
-    if (st != qp::Status::infeasible) break;
+    if (st != qp::Status::infeasible || ws.past_deadline()) break;
     ws.modes.assign(ws.sticking.size(), mode);
     if (!visited.insert(ws.modes, -1)) continue;
     set_contact_modes(p, ws.modes, ws);
     st = solve_piece(p, s, ws, result, true, false);
   }
-  if (st == qp::Status::infeasible) st = solve_piece(p, s, ws, result, true, true);
+  if (st == qp::Status::infeasible && !ws.past_deadline()) st = solve_piece(p, s, ws, result, true, true);
   return st;
 }
 
@@ -279,7 +280,7 @@ Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result)
     bool improved = false;
     for (const auto& [dual, i] : candidates) {
       if (!visited.insert(ws.sticking, i)) continue;
-      if (result.pivots >= s.max_pivots) return Status::local_optimum_at_pivot_limit;
+      if (result.pivots >= s.max_pivots || ws.past_deadline()) return Status::local_optimum_at_pivot_limit;
       ws.qp_saved = ws.qp_result;
       ws.kept_modes = ws.sticking;
       flip_contact(p, i, ws);
@@ -301,7 +302,9 @@ Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result)
 void attempt(const Problem& problem, const Settings& settings, Workspace& ws, Result& result, bool warm) {
   initialise(problem, settings, ws, result, warm);
   const qp::Status first = first_piece(problem, settings, ws, result, warm);
-  result.status = first == qp::Status::solved ? pivot(problem, settings, ws, result) : status_of(first);
+  if (first == qp::Status::solved) result.status = pivot(problem, settings, ws, result);
+  else result.status = ws.timed_out ? Status::time_limit : status_of(first);
+  result.time_limit_reached = ws.timed_out;
   finish_result(problem, ws, result);
 }
 
@@ -318,8 +321,13 @@ void PivotingSolver::solve(const Problem& problem, const Settings& settings, Wor
   ws.candidates.reserve(nc);  // capacities for every later solve of this size: no allocation then
   ws.visited_modes.reserve((static_cast<std::size_t>(std::max(settings.max_pivots, 0)) + 3) * ((nc + 63) / 64));
   const bool warm = settings.warm_start && ws.has_previous;
+  ws.timed_out = false;
+  ws.deadline = settings.max_time_ms > 0
+                    ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double, std::milli>(settings.max_time_ms))
+                    : std::chrono::steady_clock::time_point::max();
   attempt(problem, settings, ws, result, warm);
-  if (warm && !usable(result.status)) {
+  if (warm && !usable(result.status) && !ws.timed_out) {
     // A warm start must not lose what a cold solve finds: the same solve again as from a fresh workspace
     // (prepare_pieces also undoes the warm attempt's displacement releases).
     ++result.cold_restarts;

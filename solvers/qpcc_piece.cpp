@@ -125,7 +125,7 @@ qp::Status solve_piece(const Problem& problem, const Settings& settings, Workspa
       return ws.qp_result.status;
     }
     const Index a = most_violated_displacement(problem, ws);
-    if (a < 0) return qp::Status::infeasible;
+    if (a < 0 || ws.past_deadline()) return qp::Status::infeasible;
     release(problem, a, ws, result);
     warm = true;
   }
@@ -135,6 +135,7 @@ void reset_result(Result& result) {
   result.status = Status::numerical_failure;
   result.pivots = result.qp_solves = result.qp_iterations = result.gauss_seidel_sweeps = result.cold_restarts = 0;
   result.releases.clear();
+  result.time_limit_reached = false;
 }
 
 double piece_objective(const Workspace& ws) { return ws.qp_result.objective + ws.objective_constant; }

@@ -10,6 +10,7 @@ const char* to_string(Status status) {
     case Status::infeasible: return "infeasible";
     case Status::indefinite: return "indefinite";
     case Status::numerical_failure: return "numerical_failure";
+    case Status::time_limit: return "time_limit";
   }
   return "unknown";
 }

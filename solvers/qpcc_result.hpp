@@ -13,10 +13,15 @@ namespace softinv::qpcc {
 /// How a QPCC solve ended.
 enum class Status : std::uint8_t {
   solved,                         ///< no pivot improves (pivoting: a local optimum) / the global optimum (enumerate)
-  local_optimum_at_pivot_limit,   ///< the pivot limit stopped the iteration; λ is the best point found
+  /// the pivot limit (or Settings::max_time_ms, Result::time_limit_reached) stopped the iteration; λ is
+  /// the best point found
+  local_optimum_at_pivot_limit,
   infeasible,                     ///< no contact mode admits a feasible QP, even with displacement bounds released
   indefinite,                     ///< a QP piece has negative curvature (W not PSD, or negative weights)
   numerical_failure,              ///< a NaN, an unbounded piece, or the QP's safety cap
+  /// Settings::max_time_ms was spent before a feasible piece was found: no point, and no proof that
+  /// none exists
+  time_limit,
 };
 
 /// An actuator displacement bound released because it made the QP infeasible; the actuator keeps its
@@ -45,6 +50,9 @@ struct Result {
   /// Workspace; the result is then the cold attempt's (pivots too), and qp_solves, qp_iterations and
   /// gauss_seidel_sweeps add both attempts
   int cold_restarts = 0;
+  /// Settings::max_time_ms stopped the solve (Status::time_limit, or local_optimum_at_pivot_limit when it
+  /// stopped the pivots)
+  bool time_limit_reached = false;
   double objective = 0.0;              ///< f(λ)
   double primal_residual = 0.0;        ///< max bound or row violation of the final QP
   double dual_residual = 0.0;          ///< ‖∇ − Cᵀ y − z‖∞ of the final QP
@@ -54,7 +62,7 @@ struct Result {
   std::vector<ReleaseEvent> releases;  ///< displacement bounds released in this solve
 };
 
-/// "solved", "local_optimum_at_pivot_limit", "infeasible", "indefinite", "numerical_failure".
+/// "solved", "local_optimum_at_pivot_limit", "infeasible", "indefinite", "numerical_failure", "time_limit".
 const char* to_string(Status status);
 
 }  // namespace softinv::qpcc

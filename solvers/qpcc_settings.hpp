@@ -29,6 +29,15 @@ struct Settings {
   int gauss_seidel_sweeps = 100;    ///< cap on the Gauss-Seidel sweeps of the initialisation
   double gauss_seidel_tolerance = 1e-10;  ///< stop when a sweep changes λc by less than this × ‖λc‖∞
   bool release_infeasible_displacement = true;  ///< release an actuator displacement bound that makes a QP infeasible
+  /// Wall-time budget of one pivoting solve, ms (0: none). Checked between QP pieces: the search for a
+  /// feasible first piece (flips, repair descent, uniform modes, displacement releases) stops when it is
+  /// spent, with Status::time_limit (no point; not a proof of infeasibility), and so do the pivots, with
+  /// Status::local_optimum_at_pivot_limit (the best point found); Result::time_limit_reached tells
+  /// either. A piece already being solved is finished, so a solve may overrun by one QP. The default
+  /// bounds the failing solves of large contact sets: trunk-cup at --size 16 (1,254 contact variables),
+  /// whose search took 40 s (3 s for the all-sticking piece alone), where a solved step takes
+  /// 0.5 to 1.3 s.
+  double max_time_ms = 3000.0;
   int enumerate_max_contacts = 16;  ///< `enumerate` refuses more contacts (2^nc QPs)
   qp::Settings qp;                  ///< settings of every QP piece
 };

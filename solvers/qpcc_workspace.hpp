@@ -3,6 +3,7 @@
 /// Buffers of a QPCC solve, sized on the first solve and reused, and the previous solution (warm start
 /// of the next time step).
 
+#include <chrono>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -33,6 +34,15 @@ struct Workspace {
   std::vector<std::uint8_t> modes, kept_modes;  ///< (nc) modes being tried, modes kept while one is tried
   std::vector<std::pair<double, Eigen::Index>> candidates;  ///< pivot candidates (dual, contact)
   std::vector<std::uint64_t> visited_modes, mode_key;       ///< modes tried (packed), one packed key
+  /// The end of this solve's time budget (Settings::max_time_ms), time_point::max() when none
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  bool timed_out = false;  ///< set when a loop stopped at the deadline
+
+  /// Whether the deadline has passed (then timed_out is set).
+  bool past_deadline() {
+    if (!timed_out && std::chrono::steady_clock::now() >= deadline) timed_out = true;
+    return timed_out;
+  }
 
   // The previous solve, reused when the next problem has the same sizes.
   bool has_previous = false;
