@@ -15,12 +15,12 @@ using softinv::qpcc::Result;
 using softinv::qpcc::Settings;
 using softinv::qpcc::Status;
 
-/// 100 penetrating contacts (300 contact variables) with a total normal force no mode can reach: the
-/// actuators' forces are bounded and W_cc is positive definite, so every piece's Σ λn is bounded, far
-/// below 1e12 mN. Every QP piece is infeasible: the search spends its whole effort (hundreds of QPs,
-/// seconds).
+/// The trunk-and-cup size (27 penetrating contacts, 81 contact variables) with a total normal force no mode
+/// can reach: the actuators' forces are bounded and W_cc is positive definite, so every piece's Σ λn is
+/// bounded, far below 1e12 mN. Every QP piece is infeasible: the search spends its whole effort (over a
+/// hundred QPs).
 Problem unreachable_normal_force() {
-  softinv::qpcc::RandomProblemShape shape = softinv::qpcc::paper_shape(4);
+  softinv::qpcc::RandomProblemShape shape = softinv::qpcc::paper_shape(2);
   shape.contact_gap_mean = -0.3;
   Problem p = softinv::qpcc::random_problem(shape, 2024);
   p.min_total_normal_force = 1e12;
@@ -38,14 +38,15 @@ TEST(QpccTimeLimit, FailingSearchStopsAtTheBudget) {
   EXPECT_FALSE(full.time_limit_reached);
   ASSERT_GT(full.qp_solves, 100);
 
+  // A budget (1 ns) that any QP piece exceeds: the search stops at its first check, whatever the machine's
+  // speed, so the test times nothing. Without the check it would run the whole search (full.qp_solves).
   Settings bounded;
-  bounded.max_time_ms = full.time_ms / 20;  // a twentieth of the full search
+  bounded.max_time_ms = 1e-6;
   Result r;
   softinv::qpcc::PivotingSolver().solve(p, bounded, ws, r);
   EXPECT_EQ(r.status, Status::time_limit);
   EXPECT_TRUE(r.time_limit_reached);
-  EXPECT_LT(r.qp_solves, full.qp_solves / 2);
-  EXPECT_LT(r.time_ms, full.time_ms / 2);
+  EXPECT_LE(r.qp_solves, 3) << "of " << full.qp_solves;
 }
 
 TEST(QpccTimeLimit, SolvedProblemsAreUntouchedByTheDefaultBudget) {
