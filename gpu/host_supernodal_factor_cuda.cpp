@@ -5,19 +5,16 @@
 #include "gpu/host_supernodal_factor.hpp"
 
 #include <cholmod.h>
-#include <omp.h>
 
 #include <limits>
 #include <string>
 
-#include "core/blas_threads.hpp"
 #include "core/errors.hpp"
 
 namespace softinv::gpu {
 
 struct HostSupernodalFactor::Impl {
   cholmod_common common{};
-  double flops = 0.0;  // of the analysed factor (cholmod_common::fl)
   cholmod_factor* L = nullptr;
 };
 
@@ -105,7 +102,6 @@ FactorPattern HostSupernodalFactor::analyze(const SparseMatrix& A) {
   if (impl_->L != nullptr) cholmod_free_factor(&impl_->L, &impl_->common);
   cholmod_sparse view = upper_view(A);
   impl_->L = cholmod_analyze(&view, &impl_->common);
-  impl_->flops = impl_->common.fl;
   if (impl_->L == nullptr || impl_->common.status < CHOLMOD_OK)
     throw NumericalError("gpu-sparse: CHOLMOD analysis failed (status " +
                          std::to_string(impl_->common.status) + ")");
@@ -131,8 +127,6 @@ FactorPattern HostSupernodalFactor::analyze(const SparseMatrix& A) {
 void HostSupernodalFactor::factorize(const SparseMatrix& A) {
   if (impl_->L == nullptr) throw InvalidArgument("gpu-sparse: expected analyze() before factorize()");
   cholmod_sparse view = upper_view(A);
-  single_threaded_blas_unless_asked();
-  const BlasThreadsScope blas(blas_threads_for(impl_->flops, omp_get_max_threads()));
   const int ok = cholmod_factorize(&view, impl_->L, &impl_->common);
   if (ok == 0 || impl_->common.status == CHOLMOD_NOT_POSDEF || impl_->L->minor < impl_->L->n)
     throw NumericalError("gpu-sparse: the system matrix is not positive definite (CHOLMOD: column " +
