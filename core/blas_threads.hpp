@@ -1,7 +1,8 @@
 #pragma once
 /// @file blas_threads.hpp
 /// How many threads OpenBLAS runs CHOLMOD's supernodal kernels on in the cpu backend's factorisation
-/// (gpu-sparse's host factor keeps OpenBLAS's process-wide setting: the policy has not run on a GPU machine). BLAS threads only pay off on supernodes far larger than a soft robot's (hundreds of
+/// (gpu-sparse's host factor keeps OpenBLAS's process-wide setting: the policy has not run on a GPU
+/// machine yet). BLAS threads only pay off on supernodes far larger than a soft robot's (hundreds of
 /// columns); on shared cores they made those factorisations 2-100x slower. So, unless the user sets
 /// OPENBLAS_NUM_THREADS (then nothing here changes it), BLAS runs on one thread, the backends parallelising
 /// themselves with OpenMP across blocks of rows and across bodies, except in the factorisations of large
