@@ -38,7 +38,7 @@ for lib in libcusparse.so.12 libcublas.so.13 libcusolver.so.12 libcudart.so.13 l
 done
 export LD_LIBRARY_PATH=$dir/lib:$cuda_dirs:${LD_LIBRARY_PATH:-}
 [ -e /work/shared/meshes ] || { mkdir -p /work && ln -sfn "$dir/shared" /work/shared; }
-# OpenBLAS threads: the backends choose them (core/blas_threads.hpp) unless OPENBLAS_NUM_THREADS is set
+# OpenBLAS threads: the cpu backend chooses them (core/blas_threads.hpp) unless OPENBLAS_NUM_THREADS is set
 stages=" ${STAGES:-test bench paper} "
 has() { [[ "$stages" == *" $1 "* ]] && [ -x "$dir/$2" ]; }
 for bin in test_gpu bench_gpu_compliance softinv; do
