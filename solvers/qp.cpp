@@ -132,8 +132,10 @@ void ActiveSet::prepare() {
     ws_.CT.row(b) = p_.C.col(jb).transpose();
   }
   if (zero_hessian_) HF().setZero();
-  ws_.row_scale.resize(m);
-  for (Index i = 0; i < m; ++i) ws_.row_scale[i] = n ? p_.C.row(i).lpNorm<Eigen::Infinity>() : 0.0;
+  // ‖C(i, :)‖∞ column by column: C is column-major, and a row-wise pass strides over all of it (at 1262
+  // contact variables it took three quarters of this function).
+  ws_.row_scale.setZero(m);
+  for (Index j = 0; j < n; ++j) ws_.row_scale = ws_.row_scale.cwiseMax(p_.C.col(j).cwiseAbs());
   // The fixed variables' constant parts of the gradient on the free ones and of the row values.
   for (Index b = 0; b < nf; ++b) ws_.g_fixed[b] = p_.g[ws_.free_vars[static_cast<std::size_t>(b)]];
   ws_.c_fixed.setZero(m);
