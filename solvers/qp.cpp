@@ -95,6 +95,7 @@ class ActiveSet {
   Buffers& ws_;
   Result& r_;
   double dual_tol_ = 0, curvature_tol_ = 0;
+  double h_norm_ = 0;  ///< ‖H‖∞ (largest entry), from prepare()
   bool ray_ = false, zero_hessian_ = false;
   int stalled_ = 0;  ///< consecutive steps that did not move x (kBlandAfter)
   Index nf_ = 0;  ///< free variables
@@ -114,7 +115,8 @@ void ActiveSet::prepare() {
     ws_.free_vars.push_back(j);
   }
   const auto nf = static_cast<Index>(ws_.free_vars.size());
-  zero_hessian_ = n == 0 || p_.H.lpNorm<Eigen::Infinity>() == 0.0;
+  h_norm_ = n ? p_.H.lpNorm<Eigen::Infinity>() : 0.0;
+  zero_hessian_ = h_norm_ == 0.0;
   nf_ = nf;
   stalled_ = 0;
   // Storage at the capacity n (the free count changes with the contact modes): no allocation then.
@@ -178,7 +180,7 @@ void ActiveSet::set_tolerances() {
     const double b = std::max(finite_abs(p_.x_lower[j]), finite_abs(p_.x_upper[j]));
     ws_.bound_tol[j] = s_.feasibility_tolerance * std::max({b, xs, std::numeric_limits<double>::min()});
   }
-  const double h = n ? p_.H.lpNorm<Eigen::Infinity>() : 0.0;
+  const double h = h_norm_;  // prepare()'s ‖H‖∞
   const double gs = n ? p_.g.lpNorm<Eigen::Infinity>() : 0.0;
   dual_tol_ = s_.optimality_tolerance * std::max(gs + h * xs, std::numeric_limits<double>::min());
   curvature_tol_ = s_.curvature_tolerance * std::max(h, std::numeric_limits<double>::min());
