@@ -122,7 +122,7 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
     } else {
       const Index row = na + 1 + 3 * i;
       if (q.row_state[static_cast<std::size_t>(row)] == qp::Active::lower) {
-        dual = q.y[row] * ws.qp.C.row(row).lpNorm<Eigen::Infinity>();
+        dual = q.y[row] * ws.row_norms[row];
       }
     }
     if (dual > tol) candidates.emplace_back(dual, i);
@@ -131,16 +131,16 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
 }
 
 /// When the total normal force row is violated: the unvisited inactive contact of smallest gap δn.
+/// Uses ws.row_values = C x (most_violated_contact sets it).
 Index closest_inactive_contact(const Problem& p, const Workspace& ws, Visited& visited) {
   const Index na = p.n_actuators;
-  const Eigen::VectorXd& x = ws.qp_result.x;
-  if (!(ws.qp.C.row(na).dot(x) < ws.qp.c_lower[na])) return -1;
+  if (!(ws.row_values[na] < ws.qp.c_lower[na])) return -1;
   Index best = -1;
   double gap = std::numeric_limits<double>::infinity();
   for (Index i = 0; i < p.n_contacts; ++i) {
     if (ws.sticking[static_cast<std::size_t>(i)] || visited.contains(ws.sticking, i)) continue;
     const Index row = na + 1 + 3 * i;
-    const double g = ws.qp.C.row(row).dot(x) - ws.qp.c_lower[row];
+    const double g = ws.row_values[row] - ws.qp.c_lower[row];
     if (g < gap) gap = g, best = i;
   }
   return best;
@@ -149,9 +149,11 @@ Index closest_inactive_contact(const Problem& p, const Workspace& ws, Visited& v
 /// The contact whose mode is most violated at the least infeasible point of a failed piece: an inactive
 /// one with δn < 0 or a sticking one with δ ≠ 0 or λn < 0; else, if Σ λn is short, the closest inactive
 /// contact; -1 if none.
-Index most_violated_contact(const Problem& p, const Workspace& ws, Visited& visited) {
+Index most_violated_contact(const Problem& p, Workspace& ws, Visited& visited) {
   const Index na = p.n_actuators;
   const Eigen::VectorXd& x = ws.qp_result.x;
+  ws.row_values.noalias() = ws.qp.C * x;  // one column-major product, not a strided dot per row
+  const double x_norm = std::max(x.lpNorm<Eigen::Infinity>(), 1e-300);
   Index best = -1;
   double worst = 0.0;
   for (Index i = 0; i < p.n_contacts; ++i) {
@@ -159,11 +161,11 @@ Index most_violated_contact(const Problem& p, const Workspace& ws, Visited& visi
     double v = 0.0;
     for (Index k = 0; k < 3; ++k) {
       const Index row = na + 1 + 3 * i + k;
-      const double cx = ws.qp.C.row(row).dot(x);
-      const double scale = ws.qp.C.row(row).lpNorm<Eigen::Infinity>() * std::max(x.lpNorm<Eigen::Infinity>(), 1e-300);
+      const double cx = ws.row_values[row];
+      const double scale = ws.row_norms[row] * x_norm;
       v = std::max(v, std::max({ws.qp.c_lower[row] - cx, cx - ws.qp.c_upper[row], 0.0}) / std::max(scale, 1e-300));
     }
-    if (ws.sticking[static_cast<std::size_t>(i)]) v = std::max(v, -x[na + 3 * i] / std::max(x.lpNorm<Eigen::Infinity>(), 1e-300));
+    if (ws.sticking[static_cast<std::size_t>(i)]) v = std::max(v, -x[na + 3 * i] / x_norm);
     if (v > worst) worst = v, best = i;
   }
   return best >= 0 ? best : closest_inactive_contact(p, ws, visited);

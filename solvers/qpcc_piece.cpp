@@ -54,6 +54,8 @@ void build_rows(const Problem& p, Workspace& ws) {
     ws.qp.x_upper[a] = value_or(l.force_max, kInf);
   }
   if (p.min_total_normal_force) ws.qp.c_lower[na] = *p.min_total_normal_force;
+  ws.row_norms.setZero(ws.qp.C.rows());  // column by column: C is column-major
+  for (Index j = 0; j < n; ++j) ws.row_norms = ws.row_norms.cwiseMax(ws.qp.C.col(j).cwiseAbs());
 }
 
 /// The not-yet-released actuator whose displacement row is most violated at the least infeasible point
