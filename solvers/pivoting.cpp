@@ -111,7 +111,7 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
   const Index na = p.n_actuators;
   const qp::Result& q = ws.qp_result;
   const double scale = ws.qp.g.lpNorm<Eigen::Infinity>() +
-                       ws.qp.H.lpNorm<Eigen::Infinity>() * q.x.lpNorm<Eigen::Infinity>();
+                       ws.qp.h_norm * q.x.lpNorm<Eigen::Infinity>();
   const double tol = s.candidate_tolerance * std::max(scale, std::numeric_limits<double>::min());
   candidates.clear();
   for (Index i = 0; i < p.n_contacts; ++i) {
@@ -122,7 +122,7 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
     } else {
       const Index row = na + 1 + 3 * i;
       if (q.row_state[static_cast<std::size_t>(row)] == qp::Active::lower) {
-        dual = q.y[row] * ws.row_norms[row];
+        dual = q.y[row] * ws.qp.row_norms[row];
       }
     }
     if (dual > tol) candidates.emplace_back(dual, i);
@@ -162,7 +162,7 @@ Index most_violated_contact(const Problem& p, Workspace& ws, Visited& visited) {
     for (Index k = 0; k < 3; ++k) {
       const Index row = na + 1 + 3 * i + k;
       const double cx = ws.row_values[row];
-      const double scale = ws.row_norms[row] * x_norm;
+      const double scale = ws.qp.row_norms[row] * x_norm;
       v = std::max(v, std::max({ws.qp.c_lower[row] - cx, cx - ws.qp.c_upper[row], 0.0}) / std::max(scale, 1e-300));
     }
     if (ws.sticking[static_cast<std::size_t>(i)]) v = std::max(v, -x[na + 3 * i] / x_norm);

@@ -8,6 +8,7 @@
 #include "solvers/qp.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -18,6 +19,12 @@
 #include "core/errors.hpp"
 
 namespace softinv::qp {
+
+void row_inf_norms(const Eigen::MatrixXd& C, Eigen::VectorXd& norms) {
+  norms.setZero(C.rows());
+  for (Eigen::Index j = 0; j < C.cols(); ++j) norms = norms.cwiseMax(C.col(j).cwiseAbs());
+}
+
 namespace {
 
 using Eigen::Index;
@@ -115,7 +122,8 @@ void ActiveSet::prepare() {
     ws_.free_vars.push_back(j);
   }
   const auto nf = static_cast<Index>(ws_.free_vars.size());
-  h_norm_ = n ? p_.H.lpNorm<Eigen::Infinity>() : 0.0;
+  h_norm_ = p_.h_norm >= 0.0 ? p_.h_norm : (n ? p_.H.lpNorm<Eigen::Infinity>() : 0.0);
+  assert(p_.h_norm < 0.0 || p_.h_norm == (n ? p_.H.lpNorm<Eigen::Infinity>() : 0.0));
   zero_hessian_ = h_norm_ == 0.0;
   nf_ = nf;
   stalled_ = 0;
@@ -134,10 +142,14 @@ void ActiveSet::prepare() {
     ws_.CT.row(b) = p_.C.col(jb).transpose();
   }
   if (zero_hessian_) HF().setZero();
-  // ‖C(i, :)‖∞ column by column: C is column-major, and a row-wise pass strides over all of it (at 1262
-  // contact variables it took three quarters of this function).
-  ws_.row_scale.setZero(m);
-  for (Index j = 0; j < n; ++j) ws_.row_scale = ws_.row_scale.cwiseMax(p_.C.col(j).cwiseAbs());
+  if (p_.row_norms.size() == m) {
+    ws_.row_scale = p_.row_norms;
+#ifndef NDEBUG
+    for (Index i = 0; i < m; ++i) assert(n == 0 || p_.row_norms[i] == p_.C.row(i).lpNorm<Eigen::Infinity>());
+#endif
+  } else {
+    row_inf_norms(p_.C, ws_.row_scale);
+  }
   // The fixed variables' constant parts of the gradient on the free ones and of the row values.
   for (Index b = 0; b < nf; ++b) ws_.g_fixed[b] = p_.g[ws_.free_vars[static_cast<std::size_t>(b)]];
   ws_.c_fixed.setZero(m);
@@ -460,7 +472,8 @@ void build_phase1(const Problem& p, Workspace& ws) {
   const Index n = p.H.rows(), m = p.C.rows();
   const Buffers& b = ws.main;
   Problem& q = ws.phase1;
-  q.H.setZero(n + 1, n + 1);
+  if (q.H.rows() != n + 1) q.H.setZero(n + 1, n + 1);  // stays zero: nothing writes it
+  q.h_norm = 0.0;
   q.g.setZero(n + 1);
   q.g[n] = 1.0;
   q.x_lower.resize(n + 1);
@@ -475,6 +488,7 @@ void build_phase1(const Problem& p, Workspace& ws) {
     const double below = p.c_lower[i] - b.cx[i], above = b.cx[i] - p.c_upper[i];
     q.C(i, n) = below > b.row_tol[i] ? below : (above > b.row_tol[i] ? -above : 0.0);
   }
+  q.row_norms = b.row_scale.cwiseMax(q.C.col(n).cwiseAbs());  // the main problem's, with the t column
 }
 
 /// Phase 1 from r.x (ws.main.cx = C r.x, tolerances set) with the preferred working set of the

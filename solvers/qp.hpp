@@ -44,7 +44,17 @@ struct Problem {
   Eigen::MatrixXd C;        ///< (m × n) general constraint rows
   Eigen::VectorXd c_lower;  ///< (m) row lower bounds, -∞ allowed
   Eigen::VectorXd c_upper;  ///< (m) row upper bounds, +∞ allowed
+  /// Optional norms for a caller that solves many problems with the same H and C and other bounds (the
+  /// QPCC's pieces): (m) ‖C(i, :)‖∞ per row and ‖H‖∞ (largest entry magnitudes). Empty / negative: solve()
+  /// computes them (two passes over H and C). When set they must be those of H and C (checked in debug builds).
+  Eigen::VectorXd row_norms;
+  double h_norm = -1.0;
 };
+
+/// ‖C(i, :)‖∞ of every row, column by column (C is column-major; a row-wise pass strides over all of it).
+/// @param[in]  C  (m × n)
+/// @param[out] norms  (m)
+void row_inf_norms(const Eigen::MatrixXd& C, Eigen::VectorXd& norms);
 
 /// Solver settings. Tolerances are relative: each is multiplied by the scale of the quantity it bounds.
 struct Settings {

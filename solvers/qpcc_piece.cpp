@@ -32,6 +32,7 @@ void build_objective(const Problem& p, Workspace& ws) {
   ws.objective_constant = 0.5 * de.dot(ws.weights.cwiseProduct(de));
   ws.effective_energy_weight = effective_energy_weight(p, ws.qp.H);
   ws.qp.H.topLeftCorner(na, na) += ws.effective_energy_weight * p.W.block(ne, ne, na, na);
+  ws.qp.h_norm = n ? ws.qp.H.lpNorm<Eigen::Infinity>() : 0.0;  // once per QPCC: every piece has this H
 }
 
 /// Rows: actuator displacements, Σ λn, contact (n, t1, t2); actuator force bounds.
@@ -54,8 +55,7 @@ void build_rows(const Problem& p, Workspace& ws) {
     ws.qp.x_upper[a] = value_or(l.force_max, kInf);
   }
   if (p.min_total_normal_force) ws.qp.c_lower[na] = *p.min_total_normal_force;
-  ws.row_norms.setZero(ws.qp.C.rows());  // column by column: C is column-major
-  for (Index j = 0; j < n; ++j) ws.row_norms = ws.row_norms.cwiseMax(ws.qp.C.col(j).cwiseAbs());
+  qp::row_inf_norms(ws.qp.C, ws.qp.row_norms);  // once per QPCC: every piece has this C
 }
 
 /// The not-yet-released actuator whose displacement row is most violated at the least infeasible point

@@ -29,7 +29,6 @@ struct Workspace {
   Eigen::VectorXd actuation;              ///< (na) the initialisation's fixed actuation (held forces)
   Eigen::VectorXd lambda_c;               ///< (3 nc) Gauss-Seidel iterate
   std::vector<Eigen::Matrix3d> contact_inverse;  ///< (nc) pseudo-inverses of the 3 × 3 W_ii blocks
-  Eigen::VectorXd row_norms;              ///< (na + 1 + 3 nc) ‖C(i, :)‖∞ of the piece's rows (set with C)
   Eigen::VectorXd row_values;             ///< (na + 1 + 3 nc) C x at the point being examined
   Eigen::VectorXd weights;                ///< (ne) effector weights as used
   Eigen::MatrixXd weighted_E;             ///< (ne × (na + 3 nc)) diag(w) W_{e,x}

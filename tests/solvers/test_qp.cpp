@@ -192,6 +192,28 @@ TEST(Qp, WarmStartCutsIterations) {
   EXPECT_LT(warm.iterations, cold2.iterations / 2);
 }
 
+// The caller's norms (row_norms, h_norm: what the QPCC keeps for all its pieces) are the ones solve()
+// computes, so the iteration and the result are bitwise the same, on problems through phase 1 and not.
+TEST(Qp, GivenNormsGiveTheSameIterationAsComputedOnes) {
+  std::mt19937 rng(13);
+  int through_phase1 = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    auto p = random_problem(rng, 40, 30, 40, 0.1);
+    softinv::qp::Workspace ws_computed, ws_given;
+    softinv::qp::Result computed, given;
+    softinv::qp::solve(p, {}, ws_computed, computed);
+    if (violation(p, VectorXd::Zero(40)) > 0.0) ++through_phase1;
+    softinv::qp::row_inf_norms(p.C, p.row_norms);
+    p.h_norm = p.H.lpNorm<Eigen::Infinity>();
+    EXPECT_EQ(p.row_norms, p.C.rowwise().lpNorm<Eigen::Infinity>());
+    softinv::qp::solve(p, {}, ws_given, given);
+    EXPECT_EQ(given.status, computed.status);
+    EXPECT_EQ(given.iterations, computed.iterations);
+    EXPECT_EQ(given.x, computed.x);
+  }
+  EXPECT_GT(through_phase1, 5);
+}
+
 TEST(Qp, InfeasibleRowsGiveStatus) {
   softinv::qp::Problem p;
   p.H = MatrixXd::Identity(2, 2);
