@@ -296,9 +296,10 @@ Eigen::VectorXd Simulation::held_actuation() const {
 /// pressures and fingertip forces, no stiffness change, clamped to this step's force bounds) and the
 /// contacts are solved by the same QPCC solver with the actuation fixed (its displacement bounds dropped,
 /// as a displacement release does, and without the minimum total normal force, a grasp objective that the
-/// contacts under a fixed actuation need not reach) from a Gauss-Seidel start at that actuation. If that fails too, the
-/// held actuation is applied with no contact force: the contacts may stay penetrating this step (the next
-/// step's QPCC sees the deeper gap), which is safe where a force that violates its piece is not.
+/// contacts under a fixed actuation need not reach) from a Gauss-Seidel start at that actuation. If that
+/// fails too, the held actuation is applied with no contact force: the contacts may stay penetrating this
+/// step (the next step's QPCC sees the deeper gap), which is safe where a force that violates its piece is
+/// not.
 void Simulation::fall_back(StepRecord& r) {
   const Eigen::VectorXd held = held_actuation();
   fallback_problem_ = problem_;

@@ -34,7 +34,9 @@ struct PhaseTimes {
 /// forces with λn = 0, which launch the body); it falls back instead, in this order.
 enum class CorrectionSource : std::uint8_t {
   qpcc,                     ///< the QPCC's point
-  held_actuation_contacts,  ///< fallback: actuation held (held_actuation()), the contacts by the same QPCC solver on λc alone (no minimum normal force)
+  /// fallback: actuation held (held_actuation()), the contacts by the same QPCC solver on λc alone (without
+  /// the minimum total normal force)
+  held_actuation_contacts,
   held_actuation_free,      ///< last resort: actuation held, no contact force (contacts may stay penetrating this step)
 };
 
