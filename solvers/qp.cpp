@@ -20,6 +20,8 @@
 
 namespace softinv::qp {
 
+// A loop over columns rather than C.rowwise().lpNorm<Infinity>() or C.cwiseAbs().rowwise().maxCoeff():
+// measured 0.48 ms against 2.3 and 1.1 ms at 1263 × 1262 (Eigen 3.4, -O2), same values.
 void row_inf_norms(const Eigen::MatrixXd& C, Eigen::VectorXd& norms) {
   norms.setZero(C.rows());
   for (Eigen::Index j = 0; j < C.cols(); ++j) norms = norms.cwiseMax(C.col(j).cwiseAbs());

@@ -35,8 +35,8 @@ struct Settings {
   /// Status::local_optimum_at_pivot_limit (the best point found); Result::time_limit_reached tells
   /// either. A piece already being solved is finished, so a solve may overrun by one QP. The default
   /// bounds the failing solves of large contact sets: trunk-cup at --size 16 (1,254 contact variables),
-  /// whose search took 40 s (3 s for the all-sticking piece alone), where a solved step takes
-  /// 0.5 to 1.3 s.
+  /// whose search took 40 s (3 s for the all-sticking piece alone), where a solved step took 0.5 to
+  /// 1.3 s (measured before the QP norm caching of solvers/README.md; since it, 33 s and 0.2 to 0.35 s).
   double max_time_ms = 3000.0;
   int enumerate_max_contacts = 16;  ///< `enumerate` refuses more contacts (2^nc QPs)
   qp::Settings qp;                  ///< settings of every QP piece
