@@ -30,11 +30,33 @@ Mat3 deformation_gradient(const TetRest& rest, const std::array<Vec3, 4>& x) {
   return ds * rest.dm_inv;
 }
 
-Mat3 polar_rotation(const Mat3& F, Eigen::Quaterniond& q, int max_iterations) {
-  // Müller, Bender, Chentanez, Macklin: "A robust method to extract the rotational part of deformations".
-  const double scale = F.norm();
-  if (!(scale > 0.0) || !std::isfinite(scale)) return q.toRotationMatrix();
-  const Mat3 A = F / scale;
+namespace {
+
+/// Newton's method on skew(Rᵀ A) = 0 from q: R ← R exp([ω]×) with (tr S · I − S) ω = axial(S − Sᵀ), S = Rᵀ A;
+/// quadratic near the solution. Stops, returning true, once a step is below 1e-10 (the next would be below
+/// round-off) or the residual below 1e-15; returns false, q holding its last iterate, where tr S · I − S is not
+/// positive definite, a step is not small (≥ 0.5 rad: too far for Newton) or max_iterations pass.
+bool newton_polar(const Mat3& A, Eigen::Quaterniond& q, int max_iterations) {
+  for (int it = 0; it < max_iterations; ++it) {
+    const Mat3 S = q.toRotationMatrix().transpose() * A;
+    const Vec3 rhs(S(2, 1) - S(1, 2), S(0, 2) - S(2, 0), S(1, 0) - S(0, 1));
+    if (rhs.norm() < 1e-15) return true;
+    const Eigen::LLT<Mat3> llt(S.trace() * Mat3::Identity() - S);
+    if (llt.info() != Eigen::Success) return false;
+    const Vec3 w = llt.solve(rhs);
+    const double angle = w.norm();
+    if (!(angle < 0.5)) return false;  // only near the solution (inverted elements keep Müller's estimate)
+    if (angle == 0.0) return true;
+    q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, Vec3(w / angle)));
+    q.normalize();
+    if (angle < 1e-10) return true;
+  }
+  return false;
+}
+
+/// Müller, Bender, Chentanez, Macklin: "A robust method to extract the rotational part of deformations";
+/// linear convergence (about 20 iterations to 1e-14 on the trunk and cup), but from any warm start.
+void muller_polar(const Mat3& A, Eigen::Quaterniond& q, int max_iterations) {
   for (int it = 0; it < max_iterations; ++it) {
     const Mat3 R = q.toRotationMatrix();
     const Vec3 omega_num = R.col(0).cross(A.col(0)) + R.col(1).cross(A.col(1)) + R.col(2).cross(A.col(2));
@@ -45,17 +67,21 @@ Mat3 polar_rotation(const Mat3& F, Eigen::Quaterniond& q, int max_iterations) {
     q = Eigen::Quaterniond(Eigen::AngleAxisd(w, omega / w)) * q;
     q.normalize();
   }
-  // Newton polish on skew(Rᵀ F) = 0: R ← R exp([ω]×), (tr S · I − S) ω = axial(S − Sᵀ); quadratic.
-  for (int it = 0; it < 4; ++it) {
-    const Mat3 S = q.toRotationMatrix().transpose() * A;
-    const Vec3 rhs(S(2, 1) - S(1, 2), S(0, 2) - S(2, 0), S(1, 0) - S(0, 1));
-    const Mat3 G = S.trace() * Mat3::Identity() - S;
-    const Eigen::LLT<Mat3> llt(G);
-    if (llt.info() != Eigen::Success || rhs.norm() < 1e-15) break;
-    const Vec3 w = llt.solve(rhs);
-    if (!(w.norm() < 0.5)) break;  // only near the solution (inverted elements keep Müller's estimate)
-    q = q * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? Vec3(w / w.norm()) : Vec3::UnitX()));
-    q.normalize();
+}
+
+}  // namespace
+
+Mat3 polar_rotation(const Mat3& F, Eigen::Quaterniond& q, int max_iterations) {
+  const double scale = F.norm();
+  if (!(scale > 0.0) || !std::isfinite(scale)) return q.toRotationMatrix();
+  const Mat3 A = F / scale;
+  // The warm start (last step's rotation) is usually within Newton's reach: 2 to 4 steps. Where it is not,
+  // Müller's iteration from the same warm start, then a Newton polish.
+  const Eigen::Quaterniond warm = q;
+  if (!newton_polar(A, q, 8)) {
+    q = warm;
+    muller_polar(A, q, max_iterations);
+    newton_polar(A, q, 4);
   }
   // The polar rotation is the only stationary point of tr(Rᵀ F) where tr S · I − S is positive definite
   // (for det F > 0). A warm start far from it (a large rotation within one step) can end on another one:

@@ -34,10 +34,12 @@ struct TetRest {
 /// @param[in] X  the four rest positions, mm; must have positive volume (checked by the caller)
 TetRest make_tet_rest(const std::array<Vec3, 4>& X);
 
-/// Rotation of the polar decomposition F = R S, by the warm-started iteration of Müller et al. (2016),
-/// which converges to the rotation maximising tr(Rᵀ F). `q` is the previous estimate and is updated.
+/// Rotation of the polar decomposition F = R S (the rotation maximising tr(Rᵀ F)): Newton's method from the
+/// warm start `q`, or, where that start is out of its reach, the iteration of Müller et al. (2016) then Newton;
+/// the SVD where neither ends at the maximum. `q` is the previous estimate and is updated.
 /// @param[in]     F  deformation gradient
 /// @param[in,out] q  unit quaternion, warm start
+/// @param[in]     max_iterations  of Müller's iteration (Newton takes at most 8 steps, then 4 after Müller)
 Mat3 polar_rotation(const Mat3& F, Eigen::Quaterniond& q, int max_iterations = 30);
 
 /// Element internal force and energy in the corotated frame given by R (R = I for the linear model).
