@@ -5,6 +5,7 @@
 /// gmsh is not thread-safe: these functions must be called from one thread at a time.
 
 #include <gmsh.h>
+#include <omp.h>
 
 #include <Eigen/Geometry>
 
@@ -49,10 +50,12 @@ bool gmsh_has_netgen() {
 }
 
 /// A gmsh model that lives for one generator call: created with the meshing options for element length h,
-/// removed on destruction (also when generation throws).
+/// removed on destruction (also when generation throws). gmsh applies General.NumThreads (1 here, for
+/// deterministic meshes) with omp_set_num_threads, which would leave every later OpenMP region of the calling
+/// thread serial: the destructor restores the caller's thread count.
 class ScopedGmshModel {
  public:
-  ScopedGmshModel(const std::string& name, double h) {
+  ScopedGmshModel(const std::string& name, double h) : saved_threads_(omp_get_max_threads()) {
     ensure_gmsh_initialized();
     gmsh::model::add(name);
     gmsh::option::setNumber("General.NumThreads", 1);  // deterministic meshes
@@ -69,9 +72,13 @@ class ScopedGmshModel {
       gmsh::model::remove();
     } catch (...) {  // NOLINT(bugprone-empty-catch): nothing to do if gmsh cannot remove the model
     }
+    omp_set_num_threads(saved_threads_);
   }
   ScopedGmshModel(const ScopedGmshModel&) = delete;
   ScopedGmshModel& operator=(const ScopedGmshModel&) = delete;
+
+ private:
+  int saved_threads_;
 };
 
 void check_positive(const std::string& shape, double value, const char* name) {

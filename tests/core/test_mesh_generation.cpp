@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <numbers>
+#include <omp.h>
 #include <string>
 #include <utility>
 #include <vector>
@@ -183,6 +184,19 @@ TEST_P(GeneratedShape, RepeatedCallsGiveTheSameMesh) {
   ASSERT_EQ(a.num_tets(), b.num_tets());
   EXPECT_EQ(a.T, b.T);
   EXPECT_EQ(a.V, b.V);
+}
+
+/// gmsh meshes with one thread (General.NumThreads = 1, through omp_set_num_threads): generation must leave
+/// the caller's OpenMP thread count as it found it, or every later parallel region (assembly, the bodies, W)
+/// runs on one thread. Asked for 3 threads, a count no machine's default gives by accident here.
+TEST_P(GeneratedShape, GenerationKeepsTheCallersOpenMpThreadCount) {
+  const ShapeCase& c = GetParam();
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(3);
+  (void)generate_mesh(c.params, 1.5 * default_size(c.params));
+  const int after = omp_get_max_threads();
+  omp_set_num_threads(saved);
+  EXPECT_EQ(after, 3) << c.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(MeshGeneration, GeneratedShape, ::testing::ValuesIn(make_cases()),
