@@ -52,7 +52,12 @@ class BlasThreadsScope {
   bool active_;
 };
 
-/// The BLAS threads for a factorisation of `flops` (cholmod_common::fl) with `max_threads` available.
-inline int blas_threads_for(double flops, int max_threads) { return flops > kThreadedBlasFlops ? max_threads : 1; }
+/// The BLAS threads for a factorisation of `flops` (cholmod_common::fl) with `max_threads` available: one
+/// inside a parallel region (the bodies factorised side by side, core/simulation.cpp), where every thread
+/// already has its core. There, BLAS threads oversubscribed the cores: the 8x trunk-cup's factorisation
+/// (two bodies, the cup's above kThreadedBlasFlops) took 369 ms with them, 136 ms without (2-core box).
+inline int blas_threads_for(double flops, int max_threads, bool in_parallel_region) {
+  return flops > kThreadedBlasFlops && !in_parallel_region ? max_threads : 1;
+}
 
 }  // namespace softinv

@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "core/blas_threads.hpp"
 #include "core/errors.hpp"
 #include "core/random_rows.hpp"
 #include "cpu/cholmod_backend.hpp"
@@ -143,6 +144,14 @@ TEST_P(BadInput, GivesTypedErrors) {
 
 INSTANTIATE_TEST_SUITE_P(CpuBackends, BadInput, ::testing::Values(BackendKind::CpuRef, BackendKind::Cpu),
                          [](const auto& param_info) { return param_info.param == BackendKind::Cpu ? "cpu" : "cpu_ref"; });
+
+/// BLAS gets every thread only for a large factorisation outside a parallel region (inside one, the bodies
+/// already take the cores).
+TEST(BlasThreads, AllThreadsOnlyForLargeFactorisationsOutsideParallelRegions) {
+  EXPECT_EQ(blas_threads_for(2.0 * kThreadedBlasFlops, 4, false), 4);
+  EXPECT_EQ(blas_threads_for(2.0 * kThreadedBlasFlops, 4, true), 1);
+  EXPECT_EQ(blas_threads_for(0.5 * kThreadedBlasFlops, 4, false), 1);
+}
 
 TEST(CholmodBackend, PatternChangeNeedsNewAnalysis) {
   const auto small = box_body(20, 10, 10, 5);
