@@ -55,6 +55,7 @@ ActuatorLimits limits_of(const Actuator& a) {
 const char* to_string(CorrectionSource source) {
   switch (source) {
     case CorrectionSource::qpcc: return "qpcc";
+    case CorrectionSource::qpcc_without_min_normal_force: return "qpcc_without_min_normal_force";
     case CorrectionSource::held_actuation_contacts: return "held_actuation_contacts";
     case CorrectionSource::held_actuation_free: return "held_actuation_free";
   }
@@ -292,7 +293,9 @@ Eigen::VectorXd Simulation::held_actuation() const {
   return held;
 }
 
-/// The QPCC failed: the actuators keep their state (held_actuation(): the previous step's cable tensions,
+/// The QPCC failed. An infeasible one with a minimum total normal force is solved again without it (the
+/// grasp's contacts may not be closed yet: a contact that opens in the free motion cannot carry that force);
+/// where that fails too, or for any other failure, the actuators keep their state (held_actuation(): the previous step's cable tensions,
 /// pressures and fingertip forces, no stiffness change, clamped to this step's force bounds) and the
 /// contacts are solved by the same QPCC solver with the actuation fixed (its displacement bounds dropped,
 /// as a displacement release does, and without the minimum total normal force, a grasp objective that the
@@ -300,7 +303,22 @@ Eigen::VectorXd Simulation::held_actuation() const {
 /// fails too, the held actuation is applied with no contact force: the contacts may stay penetrating this
 /// step (the next step's QPCC sees the deeper gap), which is safe where a force that violates its piece is
 /// not.
+bool Simulation::solve_without_min_normal_force(StepRecord& r) {
+  if (!problem_.min_total_normal_force || result_.status != qpcc::Status::infeasible) return false;
+  fallback_problem_ = problem_;
+  fallback_problem_.min_total_normal_force = std::nullopt;
+  qpcc::Settings s = settings_;
+  s.warm_start = false;
+  solver_.solve(fallback_problem_, s, fallback_workspace_, fallback_result_);
+  r.fallback_status = fallback_result_.status;
+  if (!applicable(fallback_result_.status) || !fallback_result_.lambda.allFinite()) return false;
+  applied_ = &fallback_result_;
+  r.correction = CorrectionSource::qpcc_without_min_normal_force;
+  return true;
+}
+
 void Simulation::fall_back(StepRecord& r) {
+  if (solve_without_min_normal_force(r)) return;
   const Eigen::VectorXd held = held_actuation();
   fallback_problem_ = problem_;
   fallback_problem_.min_total_normal_force = std::nullopt;

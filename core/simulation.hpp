@@ -34,13 +34,16 @@ struct PhaseTimes {
 /// forces with λn = 0, which launch the body); it falls back instead, in this order.
 enum class CorrectionSource : std::uint8_t {
   qpcc,                     ///< the QPCC's point
+  /// fallback of an infeasible QPCC with a minimum total normal force: the same QPCC without it (actuation
+  /// free), e.g. while the contacts of a grasp are not yet closed
+  qpcc_without_min_normal_force,
   /// fallback: actuation held (held_actuation()), the contacts by the same QPCC solver on λc alone (without
   /// the minimum total normal force)
   held_actuation_contacts,
   held_actuation_free,      ///< last resort: actuation held, no contact force (contacts may stay penetrating this step)
 };
 
-/// "qpcc", "held_actuation_contacts", "held_actuation_free".
+/// "qpcc", "qpcc_without_min_normal_force", "held_actuation_contacts", "held_actuation_free".
 const char* to_string(CorrectionSource source);
 
 /// What one step did.
@@ -97,6 +100,7 @@ class Simulation {
   void record_phase(StepRecord& r);
   void fill_problem();
   void fall_back(StepRecord& r);
+  bool solve_without_min_normal_force(StepRecord& r);
   [[nodiscard]] Eigen::VectorXd held_actuation() const;
   void check_finite(const Eigen::VectorXd& v, const std::string& what, int body) const;
   [[nodiscard]] const SparseMatrix& system_matrix(int body) const;

@@ -110,8 +110,8 @@ TEST(QpccFallback, WhenTheFallbackFailsTooNoContactForceIsApplied) {
 }
 
 // An unreachable grasp objective (Σ λn ≥ 1000 N on a 0.1 N body resting on the ground) makes the real
-// pivoting QPCC infeasible; the fallback drops that objective (it is not physics) and solves the contacts, so
-// the ground still carries the body instead of it falling freely.
+// pivoting QPCC infeasible; the fallback drops that objective (it is not physics) and solves the same QPCC
+// again, actuation still free, so the ground still carries the body instead of it falling freely.
 TEST(QpccFallback, UnreachableMinimumNormalForceStillLeavesTheContactsSolved) {
   const auto robot = make_spherical_robot({});
   Scene& s = robot->scene();
@@ -122,8 +122,8 @@ TEST(QpccFallback, UnreachableMinimumNormalForceStillLeavesTheContactsSolved) {
     robot->update_targets(k, k * s.dt);
     const StepRecord r = sim.step();
     ASSERT_GT(r.contacts, 0) << "step " << k;
-    EXPECT_NE(r.status, qpcc::Status::solved) << "step " << k;
-    EXPECT_EQ(r.correction, CorrectionSource::held_actuation_contacts) << "step " << k;
+    EXPECT_EQ(r.status, qpcc::Status::infeasible) << "step " << k;
+    EXPECT_EQ(r.correction, CorrectionSource::qpcc_without_min_normal_force) << "step " << k;
     EXPECT_EQ(r.fallback_status, qpcc::Status::solved) << "step " << k;
     EXPECT_GT(r.normal_force_sum, 0.0) << "step " << k;
     EXPECT_LT(r.normal_force_sum, 1.0e6) << "step " << k;
