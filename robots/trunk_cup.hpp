@@ -29,6 +29,12 @@
 /// settle_orientation_error_mean_deg. The default tilt lowers the cup's bottom (tilt_deg < 0): lifting it
 /// by 10° (tilt_deg = +10) leaves the top short cable slack at about 6°, beyond which the pull-only cables
 /// cannot pitch the loaded tip (measured: com 0.90 mm, orientation 1.97°; +7°: 0.49 mm, 0.76°).
+///
+/// With the shared tutorial trunk (`--mesh ../shared/meshes/trunk.vtk`) this scenario drops the cup (2026-12-16:
+/// com error 35 mm, 12 of 215 steps infeasible): the cup hangs on a single node near its opening, the trunk
+/// sags under it (tip 26 mm down in the first 6 steps) faster than the cables (≤ 1 mm a step) take the load.
+/// Tried and left out: pitching the cup onto two supports (the trunk's upper hull) dropped it too, and made the
+/// generated trunk's Table I worse (com 0.93 mm against 0.55).
 
 #include <vector>
 
