@@ -55,7 +55,8 @@ ActuatorLimits limits_of(const Actuator& a) {
 const char* to_string(CorrectionSource source) {
   switch (source) {
     case CorrectionSource::qpcc: return "qpcc";
-    case CorrectionSource::qpcc_without_min_normal_force: return "qpcc_without_min_normal_force";
+    case CorrectionSource::qpcc_without_min_normal_force:
+      return "qpcc_without_min_normal_force";
     case CorrectionSource::held_actuation_contacts: return "held_actuation_contacts";
     case CorrectionSource::held_actuation_free: return "held_actuation_free";
   }
@@ -295,14 +296,14 @@ Eigen::VectorXd Simulation::held_actuation() const {
 
 /// The QPCC failed. An infeasible one with a minimum total normal force is solved again without it (the
 /// grasp's contacts may not be closed yet: a contact that opens in the free motion cannot carry that force);
-/// where that fails too, or for any other failure, the actuators keep their state (held_actuation(): the previous step's cable tensions,
-/// pressures and fingertip forces, no stiffness change, clamped to this step's force bounds) and the
-/// contacts are solved by the same QPCC solver with the actuation fixed (its displacement bounds dropped,
-/// as a displacement release does, and without the minimum total normal force, a grasp objective that the
-/// contacts under a fixed actuation need not reach) from a Gauss-Seidel start at that actuation. If that
-/// fails too, the held actuation is applied with no contact force: the contacts may stay penetrating this
-/// step (the next step's QPCC sees the deeper gap), which is safe where a force that violates its piece is
-/// not.
+/// where that fails too, or for any other failure, the actuators keep their state (held_actuation(): the
+/// previous step's cable tensions, pressures and fingertip forces, no stiffness change, clamped to this
+/// step's force bounds) and the contacts are solved by the same QPCC solver with the actuation fixed (its
+/// displacement bounds dropped, as a displacement release does, and without the minimum total normal force, a
+/// grasp objective that the contacts under a fixed actuation need not reach) from a Gauss-Seidel start at
+/// that actuation. If that fails too, the held actuation is applied with no contact force: the contacts may
+/// stay penetrating this step (the next step's QPCC sees the deeper gap), which is safe where a force that
+/// violates its piece is not.
 bool Simulation::solve_without_min_normal_force(StepRecord& r) {
   if (!problem_.min_total_normal_force || result_.status != qpcc::Status::infeasible) return false;
   fallback_problem_ = problem_;

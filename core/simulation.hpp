@@ -33,14 +33,15 @@ struct PhaseTimes {
 /// solved or local_optimum_at_pivot_limit (such a point may violate its own piece: e.g. tangential
 /// forces with λn = 0, which launch the body); it falls back instead, in this order.
 enum class CorrectionSource : std::uint8_t {
-  qpcc,                     ///< the QPCC's point
+  qpcc,  ///< the QPCC's point
   /// fallback of an infeasible QPCC with a minimum total normal force: the same QPCC without it (actuation
   /// free), e.g. while the contacts of a grasp are not yet closed
   qpcc_without_min_normal_force,
   /// fallback: actuation held (held_actuation()), the contacts by the same QPCC solver on λc alone (without
   /// the minimum total normal force)
   held_actuation_contacts,
-  held_actuation_free,      ///< last resort: actuation held, no contact force (contacts may stay penetrating this step)
+  held_actuation_free,  ///< last resort: actuation held, no contact force (contacts may stay penetrating this
+                        ///< step)
 };
 
 /// "qpcc", "qpcc_without_min_normal_force", "held_actuation_contacts", "held_actuation_free".

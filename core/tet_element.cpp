@@ -34,8 +34,8 @@ namespace {
 
 /// Newton's method on skew(Rᵀ A) = 0 from q: R ← R exp([ω]×) with (tr S · I − S) ω = axial(S − Sᵀ), S = Rᵀ A;
 /// quadratic near the solution. Stops, returning true, once a step is below 1e-10 (the next would be below
-/// round-off) or the residual below 1e-15; returns false, q holding its last iterate, where tr S · I − S is not
-/// positive definite, a step is not small (≥ 0.5 rad: too far for Newton) or max_iterations pass.
+/// round-off) or the residual below 1e-15; returns false, q holding its last iterate, where tr S · I − S is
+/// not positive definite, a step is not small (≥ 0.5 rad: too far for Newton) or max_iterations pass.
 bool newton_polar(const Mat3& A, Eigen::Quaterniond& q, int max_iterations) {
   for (int it = 0; it < max_iterations; ++it) {
     const Mat3 S = q.toRotationMatrix().transpose() * A;

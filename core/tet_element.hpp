@@ -35,8 +35,8 @@ struct TetRest {
 TetRest make_tet_rest(const std::array<Vec3, 4>& X);
 
 /// Rotation of the polar decomposition F = R S (the rotation maximising tr(Rᵀ F)): Newton's method from the
-/// warm start `q`, or, where that start is out of its reach, the iteration of Müller et al. (2016) then Newton;
-/// the SVD where neither ends at the maximum. `q` is the previous estimate and is updated.
+/// warm start `q`, or, where that start is out of its reach, the iteration of Müller et al. (2016) then
+/// Newton; the SVD where neither ends at the maximum. `q` is the previous estimate and is updated.
 /// @param[in]     F  deformation gradient
 /// @param[in,out] q  unit quaternion, warm start
 /// @param[in]     max_iterations  of Müller's iteration (Newton takes at most 8 steps, then 4 after Müller)

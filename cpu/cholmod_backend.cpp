@@ -194,7 +194,8 @@ void CholmodBackend::factorize(const SparseMatrix& A) {
   double no_shift[2] = {0.0, 0.0};
   {
     const SerialOpenMpScope serial;  // CHOLMOD's own 4-thread regions (see serial_openmp_scope.hpp)
-    const BlasThreadsScope blas(blas_threads_for(factor_flops_, omp_get_max_threads(), omp_in_parallel() != 0));
+    const BlasThreadsScope blas(
+        blas_threads_for(factor_flops_, omp_get_max_threads(), omp_in_parallel() != 0));
     cholmod_super_numeric(lower_.get(), nullptr, no_shift, L_, common_.get());
   }
   common_.check("cholmod_super_numeric");

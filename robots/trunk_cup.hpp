@@ -1,8 +1,8 @@
 #pragma once
 /// @file trunk_cup.hpp
 /// The trunk-cup robot of the paper (section IV, Fig. 8 and 10, Table I): a cable-driven trunk holds a
-/// deformable cup against gravity through mesh-against-mesh sticking contacts and re-orients it; and the trunk
-/// pieces shared with the contact-free `trunk` tutorial (robots/trunk.cpp).
+/// deformable cup against gravity through mesh-against-mesh sticking contacts and re-orients it; and the
+/// trunk pieces shared with the contact-free `trunk` tutorial (robots/trunk.cpp).
 ///
 /// Geometry. The trunk lies along +z (base z = 0, tip z ≈ 195), its base box [−20, 20]² × [0, 20] fixed;
 /// gravity 9810 mm/s² along −y. The cup (generate_cup, axis +z, bottom at z ∈ [0, bottom]) is turned by 180°
@@ -10,7 +10,8 @@
 /// `tip_clearance` mm beyond the trunk's tip, its axis parallel to the trunk's and lowered until the inner
 /// wall (less a 0.15 mm margin) touches the highest trunk node under it. The cup thus hangs on the trunk as a
 /// ring on a finger, within the alarm distance from the first step, with its barycentre below the supporting
-/// line (a stable set-up; resting it on top of the trunk is not: nothing resists its roll about the contact line).
+/// line (a stable set-up; resting it on top of the trunk is not: nothing resists its roll about the contact
+/// line).
 ///
 /// Control: 4 controlled points on the cup (nodes nearest to the bottom's outer centre and to three points
 /// of its rim); the trunk's 8 published cables; Σ λn ≥ min_total_normal_force keeps the grasp.
@@ -22,19 +23,19 @@
 /// 1e-4 and 3e-3 both lose it). At the end of the settle phase (steady by step 40: settling 45 or 75 steps
 /// gives the same trajectory) the targets, the reference barycentre and axis are re-anchored to the held
 /// pose (anchor_after_settle), and the trajectory re-orients the cup from there, as the paper's Fig. 8 and 10
-/// start from a grasp: the rest positions turned by a pitch θ(t) about the x-parallel axis through the trunk's
-/// axis at the cup's barycentre (0 → tilt_deg → 0), with ε = tracking_energy_weight. The measures
+/// start from a grasp: the rest positions turned by a pitch θ(t) about the x-parallel axis through the
+/// trunk's axis at the cup's barycentre (0 → tilt_deg → 0), with ε = tracking_energy_weight. The measures
 /// com_error_* and orientation_error_* are over this trajectory (the steps after the settle phase); the
 /// settle phase's own errors (against the unreachable rest pose) are settle_com_error_mean and
 /// settle_orientation_error_mean_deg. The default tilt lowers the cup's bottom (tilt_deg < 0): lifting it
 /// by 10° (tilt_deg = +10) leaves the top short cable slack at about 6°, beyond which the pull-only cables
 /// cannot pitch the loaded tip (measured: com 0.90 mm, orientation 1.97°; +7°: 0.49 mm, 0.76°).
 ///
-/// With the shared tutorial trunk (`--mesh ../shared/meshes/trunk.vtk`) this scenario drops the cup (2026-12-16:
-/// com error 35 mm, 12 of 215 steps infeasible): the cup hangs on a single node near its opening, the trunk
-/// sags under it (tip 26 mm down in the first 6 steps) faster than the cables (≤ 1 mm a step) take the load.
-/// Tried and left out: pitching the cup onto two supports (the trunk's upper hull) dropped it too, and made the
-/// generated trunk's Table I worse (com 0.93 mm against 0.55).
+/// With the shared tutorial trunk (`--mesh ../shared/meshes/trunk.vtk`) this scenario drops the cup
+/// (2026-12-16: com error 35 mm, 12 of 215 steps infeasible): the cup hangs on a single node near its
+/// opening, the trunk sags under it (tip 26 mm down in the first 6 steps) faster than the cables (≤ 1 mm a
+/// step) take the load. Tried and left out: pitching the cup onto two supports (the trunk's upper hull)
+/// dropped it too, and made the generated trunk's Table I worse (com 0.93 mm against 0.55).
 
 #include <vector>
 

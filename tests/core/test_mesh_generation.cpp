@@ -4,13 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <numbers>
-#include <omp.h>
 #include <string>
 #include <utility>
 #include <vector>

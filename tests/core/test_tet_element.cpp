@@ -208,10 +208,10 @@ TEST(TetElement, LinearStiffnessAnnihilatesRigidModesAndIsPsd) {
   EXPECT_GT(eig.eigenvalues()[6], 1e-6 * K.norm());
 }
 
-/// The polar rotation U Vᵀ of F = U Σ Vᵀ is reached from warm starts near it (Newton alone), farther (0.3 rad)
-/// and out of Newton's reach (2.5 rad, and the identity for a rotated F: Müller's iteration, then Newton).
-/// Stretches σ in [0.5, 2]: the polar factor's condition number is at most 1 / min(σᵢ + σⱼ) = 1, so the error
-/// is that of forming F and R, a few hundred eps (1e-13) at most.
+/// The polar rotation U Vᵀ of F = U Σ Vᵀ is reached from warm starts near it (Newton alone), farther (0.3
+/// rad) and out of Newton's reach (2.5 rad, and the identity for a rotated F: Müller's iteration, then
+/// Newton). Stretches σ in [0.5, 2]: the polar factor's condition number is at most 1 / min(σᵢ + σⱼ) = 1, so
+/// the error is that of forming F and R, a few hundred eps (1e-13) at most.
 TEST(TetElement, PolarRotationMatchesSvdFromNearAndFarWarmStarts) {
   constexpr double kTol = 1e-13;
   std::mt19937 rng(11);
@@ -224,7 +224,8 @@ TEST(TetElement, PolarRotationMatchesSvdFromNearAndFarWarmStarts) {
     const Vec3 axis = Vec3(n(rng), n(rng), n(rng)).normalized();
     for (const double offset : {0.0, 1e-3, 0.3, 2.5}) {
       Eigen::Quaterniond q(Mat3(R * Eigen::AngleAxisd(offset, axis).toRotationMatrix()));
-      EXPECT_LT((polar_rotation(F, q) - R).norm(), kTol) << "trial " << trial << ", warm start " << offset << " rad off";
+      EXPECT_LT((polar_rotation(F, q) - R).norm(), kTol)
+          << "trial " << trial << ", warm start " << offset << " rad off";
       EXPECT_LT((q.toRotationMatrix() - R).norm(), kTol) << "the warm start is updated to the result";
     }
     Eigen::Quaterniond identity = Eigen::Quaterniond::Identity();
