@@ -25,6 +25,7 @@ struct RunCommandOptions {
   std::string mesh;
   double size = 1.0;
   double slope = 10.0;
+  double contact_spacing = -1.0;
   std::string out = "run-out";
   int dump_qpcc = -1;
   int frame_every = 1;
@@ -72,6 +73,7 @@ void run_command(const RunCommandOptions& o) {
   ro.size = o.size;
   ro.mesh = o.mesh;
   ro.slope_deg = o.slope;
+  ro.contact_spacing = o.contact_spacing;
   auto robot = robots::make_robot(robots::parse_robot_kind(o.robot), ro);
   if (o.dt > 0.0) robot->scene().dt = o.dt;
   robots::RunOptions run;
@@ -102,6 +104,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--mesh", o->mesh, "mesh file replacing the generated main body")->check(CLI::ExistingFile);
   cmd->add_option("--size", o->size, "DoF scale: 1 = the paper's size")->capture_default_str();
   cmd->add_option("--slope", o->slope, "slope of the circular robot, degrees")->capture_default_str();
+  cmd->add_option("--contact-spacing", o->contact_spacing,
+                  "trunk-cup: minimum spacing of the cup's contact nodes, mm (0: every surface node; < 0: the "
+                  "paper's contact resolution at every --size)")
+      ->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--dump-qpcc", o->dump_qpcc, "write the QPCC of this step (softinv-qpcc-1)");
   cmd->add_option("--frame-every", o->frame_every, "VTU frame every N steps (0: none)")->capture_default_str();

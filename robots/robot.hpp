@@ -19,6 +19,10 @@ struct RobotOptions {
   double size = 1.0;        ///< DoF scale: 1 = the paper's size, 10 = about ten times its DoFs
   std::string mesh;         ///< a mesh file replacing the generated main body (e.g. ../shared/meshes/wheel.vtk)
   double slope_deg = 10.0;  ///< the circular robot's slope
+  /// trunk-cup: minimum spacing of the cup's contact candidate nodes, mm (subsample_nodes); 0: every surface
+  /// node; < 0 (default): the paper's contact resolution, i.e. every node at size ≤ 1 and a 3 mm sample on a
+  /// refined cup (size > 1), so that the contacts do not multiply with the DoFs (robots/trunk_cup.cpp)
+  double contact_spacing = -1.0;
 };
 
 /// One robot scenario. Derived classes fill scene_ in their constructor.

@@ -11,6 +11,7 @@
 #include "core/errors.hpp"
 #include "core/mesh_generation.hpp"
 #include "core/mesh_io.hpp"
+#include "core/point_subsampling.hpp"
 #include "robots/robot_catalog.hpp"
 
 namespace softinv::robots {
@@ -46,6 +47,22 @@ double smooth_ramp(int s, int len) {
   if (len <= 0) return s >= 0 ? 1.0 : 0.0;
   const double u = std::clamp(static_cast<double>(s) / len, 0.0, 1.0);
   return u * u * (3.0 - 2.0 * u);
+}
+
+/// The paper's contact resolution on the cup, mm: its size-1 surface nodes are a median 3.28 mm from their
+/// nearest neighbour, and a 3 mm sample keeps 1235 of its 1257 surface nodes. On the refined cups (subsample_nodes,
+/// nodes in index order) it keeps 813 of 2479, 1502 of 5035, 1760 of 7697 and 1608 of 15081 surface nodes at sizes
+/// 2, 4, 8, 16. The full scenario (215 steps, 2026-12-18) holds the cup at every size with it: com error 0.98,
+/// 0.14, 0.15, 0.11 mm at sizes 2, 4, 8, 16 (contact variables 58, 134, 145, 143). Measured and left out: 2.5 mm
+/// (the size-8 grasp chatters and drops the cup, as with every node: com error 6.3 mm in 80 steps) and 2 mm (size
+/// 16: 387 contact variables, com error 0.59 mm, step 2.1 s against 1.6 s, one thread).
+constexpr double kPaperContactSpacing = 3.0;
+
+/// Spacing of the contact candidate nodes, mm: options.contact_spacing, or where it is < 0 the paper's contact
+/// resolution (0 at size ≤ 1: every surface node; kPaperContactSpacing on a refined cup).
+double contact_spacing(const RobotOptions& options) {
+  if (options.contact_spacing >= 0.0) return options.contact_spacing;
+  return options.size <= 1.0 ? 0.0 : kPaperContactSpacing;
 }
 
 }  // namespace
@@ -149,13 +166,17 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
   }
   // The cup's surface nodes against the trunk's triangles; optionally (trunk_nodes_against_cup) also the trunk's
   // distal surface nodes (those that can reach the cup) against the cup's triangles: measured 60 contacts at
-  // alarm 1 mm both ways against 37 one way, the paper's mean being 27.
+  // alarm 1 mm both ways against 37 one way, the paper's mean being 27. On a refined mesh both node sets are
+  // sampled at the paper's contact resolution (contact_spacing): the refined cup's every surface node made 1115
+  // contact variables at size 16, whose QPCC hit its 3 s budget (paper/README.md, Scaling).
   std::vector<Index> trunk_nodes;
   const double z_open = cup.V.col(2).minCoeff() - scenario.alarm_distance;
   for (const Index i : surface_nodes(trunk.surface)) {
     if (trunk.V(i, 2) >= z_open) trunk_nodes.push_back(i);
   }
-  scene_.mesh_contacts.push_back({1, surface_nodes(cup.surface), 0});
+  const double spacing = contact_spacing(options);
+  trunk_nodes = subsample_nodes(trunk.V, trunk_nodes, spacing);
+  scene_.mesh_contacts.push_back({1, subsample_nodes(cup.V, surface_nodes(cup.surface), spacing), 0});
   if (scenario.trunk_nodes_against_cup) scene_.mesh_contacts.push_back({0, std::move(trunk_nodes), 1});
   scene_.proximity = {scenario.alarm_distance, scenario.contact_distance};
   // StepStart, as SOFA: pairs within the alarm distance at the step's start, not those the free fall (h² g ≈ 1 mm a step)

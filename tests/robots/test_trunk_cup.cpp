@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/collision_surface.hpp"
 #include "core/compliance_backend.hpp"
 #include "core/errors.hpp"
 #include "robots/robot_catalog.hpp"
@@ -48,6 +49,28 @@ TEST(TrunkCupRobot, DofsMatchTableII) {
   EXPECT_EQ(robot->scene().actuators.size(), 8U);
   EXPECT_EQ(robot->scene().effectors.size(), 4U);
   EXPECT_EQ(robot->name(), "trunk-cup");
+}
+
+TEST(TrunkCupRobot, RefinedCupKeepsThePaperContactResolution) {
+  // Size 1: every surface node of the cup is a contact candidate. Size 4, default spacing: a 3 mm sample of
+  // them (measured 1502 of 5035), so the contacts do not multiply with the DoFs; an explicit spacing applies at
+  // any size.
+  const auto candidates = [](const RobotOptions& options) {
+    const auto robot = make_trunk_cup_robot(options);
+    const Scene& s = robot->scene();
+    EXPECT_EQ(s.mesh_contacts.size(), 1U);
+    return std::pair{s.mesh_contacts.front().nodes_a.size(), surface_nodes(s.deformables[1]->mesh().surface).size()};
+  };
+  const auto [paper, paper_surface] = candidates({});
+  EXPECT_EQ(paper, paper_surface);
+  RobotOptions refined;
+  refined.size = 4.0;
+  const auto [sampled, refined_surface] = candidates(refined);
+  EXPECT_LT(sampled, refined_surface / 2);
+  EXPECT_GT(sampled, paper / 2);
+  RobotOptions coarse;
+  coarse.contact_spacing = 6.0;
+  EXPECT_LT(candidates(coarse).first, paper / 2);
 }
 
 TEST(TrunkCupRobot, CupHangsOnTheTrunkAtRest) {
