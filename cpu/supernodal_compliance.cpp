@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "core/errors.hpp"
+#include "cpu/dense_blas.hpp"
 
 namespace softinv::cpu {
 
@@ -68,13 +69,13 @@ void SupernodalCompliance::forward_solve_block(const cholmod_factor& L, Index bl
   for (Index s = 0; s < nsuper_; ++s) {
     if (!active[s]) continue;
     const Index k1 = super[s], ncols = super[s + 1] - super[s], nrows = pi[s + 1] - pi[s];
-    const Eigen::Map<const Eigen::MatrixXd> Ls(x + px[s], nrows, ncols);
-    auto Zs = Z_.block(k1, c0, ncols, w);
-    Ls.topRows(ncols).triangularView<Eigen::Lower>().solveInPlace(Zs);
+    const double* Ls = x + px[s];  // nrows × ncols, column-major: the diagonal block, then the rows below
+    double* Zs = Z_.data() + c0 * n_ + k1;  // Z(k1 : k1 + ncols, c0 : c0 + w), leading dimension n
+    blas::solve_lower(ncols, w, Ls, nrows, Zs, n_);
     const Index below = nrows - ncols;
     if (below == 0) continue;
     tmp.resize(below, w);
-    tmp.noalias() = Ls.bottomRows(below) * Zs;
+    blas::gemm(false, false, below, w, ncols, 1.0, Ls + ncols, nrows, Zs, n_, 0.0, tmp.data(), below);
     const int* r = rows + pi[s] + ncols;
     for (Index i = 0; i < below; ++i) Z_.row(r[i]).segment(c0, w) -= tmp.row(i);
     active[parent_[static_cast<std::size_t>(s)]] = 1;
@@ -95,7 +96,9 @@ void SupernodalCompliance::multiply_block_pair(Index bi, Index bj) {
     if (both && run_begin < 0) run_begin = s;
     if (!both && run_begin >= 0) {
       const Index r0 = super_[static_cast<std::size_t>(run_begin)], r1 = super_[static_cast<std::size_t>(s)];
-      out.noalias() += Z_.block(r0, ci, r1 - r0, wi).transpose() * Z_.block(r0, cj, r1 - r0, wj);
+      // out += Z(r0 : r1, I)ᵀ Z(r0 : r1, J)
+      blas::gemm(true, false, wi, wj, r1 - r0, 1.0, Z_.data() + ci * n_ + r0, n_, Z_.data() + cj * n_ + r0, n_, 1.0,
+                 out.data(), W_sorted_.rows());
       run_begin = -1;
     }
   }
