@@ -104,9 +104,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--mesh", o->mesh, "mesh file replacing the generated main body")->check(CLI::ExistingFile);
   cmd->add_option("--size", o->size, "DoF scale: 1 = the paper's size")->capture_default_str();
   cmd->add_option("--slope", o->slope, "slope of the circular robot, degrees")->capture_default_str();
-  cmd->add_option("--contact-spacing", o->contact_spacing,
-                  "trunk-cup: minimum spacing of the cup's contact nodes, mm (0: every surface node; < 0: the "
-                  "paper's contact resolution at every --size)")
+  cmd->add_option(
+         "--contact-spacing", o->contact_spacing,
+         "trunk-cup: minimum spacing of the cup's contact nodes, mm (0: every surface node; < 0: the "
+         "paper's contact resolution at every --size)")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--dump-qpcc", o->dump_qpcc, "write the QPCC of this step (softinv-qpcc-1)");

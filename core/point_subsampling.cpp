@@ -23,12 +23,13 @@ struct CellHash {
 
 void check_input(const Eigen::MatrixX3d& V, std::span<const Index> nodes, double spacing) {
   if (!std::isfinite(spacing) || spacing < 0.0) {
-    throw InvalidArgument("subsample_nodes: expected a finite spacing >= 0 mm, got " + std::to_string(spacing));
+    throw InvalidArgument("subsample_nodes: expected a finite spacing >= 0 mm, got " +
+                          std::to_string(spacing));
   }
   for (const Index i : nodes) {
     if (i < 0 || i >= V.rows()) {
-      throw InvalidArgument("subsample_nodes: expected node indices in [0, " + std::to_string(V.rows()) + "), got " +
-                            std::to_string(i));
+      throw InvalidArgument("subsample_nodes: expected node indices in [0, " + std::to_string(V.rows()) +
+                            "), got " + std::to_string(i));
     }
     if (!V.row(i).allFinite()) {
       throw InvalidArgument("subsample_nodes: node " + std::to_string(i) + " has a non-finite position");
@@ -41,11 +42,13 @@ void check_input(const Eigen::MatrixX3d& V, std::span<const Index> nodes, double
 std::vector<Index> subsample_nodes(const Eigen::MatrixX3d& V, std::span<const Index> nodes, double spacing) {
   check_input(V, nodes, spacing);
   if (spacing == 0.0) return {nodes.begin(), nodes.end()};
-  // A kept node closer than `spacing` to p lies in p's cell or one of its 26 neighbours (cells are spacing wide).
+  // A kept node closer than `spacing` to p lies in p's cell or one of its 26 neighbours (cells are spacing
+  // wide).
   std::unordered_map<CellKey, std::vector<Index>, CellHash> grid;
   std::vector<Index> kept;
   const auto cell_of = [spacing](const Vec3& p) {
-    return CellKey{static_cast<long long>(std::floor(p.x() / spacing)), static_cast<long long>(std::floor(p.y() / spacing)),
+    return CellKey{static_cast<long long>(std::floor(p.x() / spacing)),
+                   static_cast<long long>(std::floor(p.y() / spacing)),
                    static_cast<long long>(std::floor(p.z() / spacing))};
   };
   const auto near_kept = [&](const Vec3& p, const CellKey& c) {

@@ -19,7 +19,8 @@ namespace softinv {
 /// @param[in] nodes    node indices into V, each in [0, #V), in the order of preference
 /// @param[in] spacing  minimum distance between kept nodes, mm, finite and ≥ 0
 /// @return the kept nodes, in the order of `nodes`
-/// @throws InvalidArgument on a negative or non-finite spacing, an index out of range or a non-finite position
+/// @throws InvalidArgument on a negative or non-finite spacing, an index out of range or a non-finite
+/// position
 std::vector<Index> subsample_nodes(const Eigen::MatrixX3d& V, std::span<const Index> nodes, double spacing);
 
 }  // namespace softinv

@@ -7,25 +7,26 @@
 #include "core/types.hpp"
 
 extern "C" {
-void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
-            const double* alpha, const double* a, const int* lda, double* b, const int* ldb);
-void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k, const double* alpha,
-            const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c,
-            const int* ldc);
+void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
+            const int* n, const double* alpha, const double* a, const int* lda, double* b, const int* ldb);
+void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
+            const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
+            const double* beta, double* c, const int* ldc);
 }
 
 namespace softinv::cpu::blas {
 
 /// B ← L⁻¹ B. @param[in] L (n × n, leading dimension ldl) lower triangle used; @param[in,out] B (n × w, ldb)
 inline void solve_lower(Index n, Index w, const double* L, Index ldl, double* B, Index ldb) {
-  const int ni = static_cast<int>(n), wi = static_cast<int>(w), la = static_cast<int>(ldl), lb = static_cast<int>(ldb);
+  const int ni = static_cast<int>(n), wi = static_cast<int>(w), la = static_cast<int>(ldl),
+            lb = static_cast<int>(ldb);
   const double one = 1.0;
   dtrsm_("L", "L", "N", "N", &ni, &wi, &one, L, &la, B, &lb);
 }
 
 /// C ← alpha op(A) op(B) + beta C, op = transpose where `trans_a` / `trans_b`; C is m × n, the inner size k.
-inline void gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, double alpha, const double* A, Index lda,
-                 const double* B, Index ldb, double beta, double* C, Index ldc) {
+inline void gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, double alpha, const double* A,
+                 Index lda, const double* B, Index ldb, double beta, double* C, Index ldc) {
   const int mi = static_cast<int>(m), ni = static_cast<int>(n), ki = static_cast<int>(k);
   const int la = static_cast<int>(lda), lb = static_cast<int>(ldb), lc = static_cast<int>(ldc);
   dgemm_(trans_a ? "T" : "N", trans_b ? "T" : "N", &mi, &ni, &ki, &alpha, A, &la, B, &lb, &beta, C, &lc);

@@ -97,8 +97,8 @@ void SupernodalCompliance::multiply_block_pair(Index bi, Index bj) {
     if (!both && run_begin >= 0) {
       const Index r0 = super_[static_cast<std::size_t>(run_begin)], r1 = super_[static_cast<std::size_t>(s)];
       // out += Z(r0 : r1, I)ᵀ Z(r0 : r1, J)
-      blas::gemm(true, false, wi, wj, r1 - r0, 1.0, Z_.data() + ci * n_ + r0, n_, Z_.data() + cj * n_ + r0, n_, 1.0,
-                 out.data(), W_sorted_.rows());
+      blas::gemm(true, false, wi, wj, r1 - r0, 1.0, Z_.data() + ci * n_ + r0, n_, Z_.data() + cj * n_ + r0,
+                 n_, 1.0, out.data(), W_sorted_.rows());
       run_begin = -1;
     }
   }

@@ -50,16 +50,17 @@ double smooth_ramp(int s, int len) {
 }
 
 /// The paper's contact resolution on the cup, mm: its size-1 surface nodes are a median 3.28 mm from their
-/// nearest neighbour, and a 3 mm sample keeps 1235 of its 1257 surface nodes. On the refined cups (subsample_nodes,
-/// nodes in index order) it keeps 813 of 2479, 1502 of 5035, 1760 of 7697 and 1608 of 15081 surface nodes at sizes
-/// 2, 4, 8, 16. The full scenario (215 steps, 2026-12-18) holds the cup at every size with it: com error 0.98,
-/// 0.14, 0.15, 0.11 mm at sizes 2, 4, 8, 16 (contact variables 58, 134, 145, 143). Measured and left out: 2.5 mm
-/// (the size-8 grasp chatters and drops the cup, as with every node: com error 6.3 mm in 80 steps) and 2 mm (size
-/// 16: 387 contact variables, com error 0.59 mm, step 2.1 s against 1.6 s, one thread).
+/// nearest neighbour, and a 3 mm sample keeps 1235 of its 1257 surface nodes. On the refined cups
+/// (subsample_nodes, nodes in index order) it keeps 813 of 2479, 1502 of 5035, 1760 of 7697 and 1608 of 15081
+/// surface nodes at sizes 2, 4, 8, 16. The full scenario (215 steps, 2026-12-18) holds the cup at every size
+/// with it: com error 0.98, 0.14, 0.15, 0.11 mm at sizes 2, 4, 8, 16 (contact variables 58, 134, 145, 143).
+/// Measured and left out: 2.5 mm (the size-8 grasp chatters and drops the cup, as with every node: com
+/// error 6.3 mm in 80 steps) and 2 mm (size 16: 387 contact variables, com error 0.59 mm, step 2.1 s
+/// against 1.6 s, one thread).
 constexpr double kPaperContactSpacing = 3.0;
 
-/// Spacing of the contact candidate nodes, mm: options.contact_spacing, or where it is < 0 the paper's contact
-/// resolution (0 at size ≤ 1: every surface node; kPaperContactSpacing on a refined cup).
+/// Spacing of the contact candidate nodes, mm: options.contact_spacing, or where it is < 0 the paper's
+/// contact resolution (0 at size ≤ 1: every surface node; kPaperContactSpacing on a refined cup).
 double contact_spacing(const RobotOptions& options) {
   if (options.contact_spacing >= 0.0) return options.contact_spacing;
   return options.size <= 1.0 ? 0.0 : kPaperContactSpacing;
@@ -164,11 +165,12 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
     e.set_target(rest_targets_.back());
     scene_.effectors.push_back(std::move(e));
   }
-  // The cup's surface nodes against the trunk's triangles; optionally (trunk_nodes_against_cup) also the trunk's
-  // distal surface nodes (those that can reach the cup) against the cup's triangles: measured 60 contacts at
-  // alarm 1 mm both ways against 37 one way, the paper's mean being 27. On a refined mesh both node sets are
-  // sampled at the paper's contact resolution (contact_spacing): the refined cup's every surface node made 1115
-  // contact variables at size 16, whose QPCC hit its 3 s budget (paper/README.md, Scaling).
+  // The cup's surface nodes against the trunk's triangles; optionally (trunk_nodes_against_cup) also the
+  // trunk's distal surface nodes (those that can reach the cup) against the cup's triangles: measured 60
+  // contacts at alarm 1 mm both ways against 37 one way, the paper's mean being 27. On a refined mesh both
+  // node sets are sampled at the paper's contact resolution (contact_spacing): the refined cup's every
+  // surface node made 1115 contact variables at size 16, whose QPCC hit its 3 s budget (paper/README.md,
+  // Scaling).
   std::vector<Index> trunk_nodes;
   const double z_open = cup.V.col(2).minCoeff() - scenario.alarm_distance;
   for (const Index i : surface_nodes(trunk.surface)) {

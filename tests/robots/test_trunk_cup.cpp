@@ -53,13 +53,14 @@ TEST(TrunkCupRobot, DofsMatchTableII) {
 
 TEST(TrunkCupRobot, RefinedCupKeepsThePaperContactResolution) {
   // Size 1: every surface node of the cup is a contact candidate. Size 4, default spacing: a 3 mm sample of
-  // them (measured 1502 of 5035), so the contacts do not multiply with the DoFs; an explicit spacing applies at
-  // any size.
+  // them (measured 1502 of 5035), so the contacts do not multiply with the DoFs; an explicit spacing applies
+  // at any size.
   const auto candidates = [](const RobotOptions& options) {
     const auto robot = make_trunk_cup_robot(options);
     const Scene& s = robot->scene();
     EXPECT_EQ(s.mesh_contacts.size(), 1U);
-    return std::pair{s.mesh_contacts.front().nodes_a.size(), surface_nodes(s.deformables[1]->mesh().surface).size()};
+    return std::pair{s.mesh_contacts.front().nodes_a.size(),
+                     surface_nodes(s.deformables[1]->mesh().surface).size()};
   };
   const auto [paper, paper_surface] = candidates({});
   EXPECT_EQ(paper, paper_surface);
