@@ -26,6 +26,7 @@ struct RunCommandOptions {
   double size = 1.0;
   double slope = 10.0;
   double contact_spacing = -1.0;
+  double contact_energy_weight = 0.0;
   std::string out = "run-out";
   int dump_qpcc = -1;
   int frame_every = 1;
@@ -76,6 +77,7 @@ void run_command(const RunCommandOptions& o) {
   ro.contact_spacing = o.contact_spacing;
   auto robot = robots::make_robot(robots::parse_robot_kind(o.robot), ro);
   if (o.dt > 0.0) robot->scene().dt = o.dt;
+  robot->scene().control.contact_energy_weight = o.contact_energy_weight;
   robots::RunOptions run;
   run.backend = parse_backend_kind(o.backend);
   run.solver = o.solver;
@@ -108,6 +110,10 @@ void add_run_command(CLI::App& app) {
          "--contact-spacing", o->contact_spacing,
          "trunk-cup: minimum spacing of the cup's contact nodes, mm (0: every surface node; < 0: the "
          "paper's contact resolution at every --size)")
+      ->capture_default_str();
+  cmd->add_option("--contact-energy-weight", o->contact_energy_weight,
+                  "QPCC variant: ε_c of a contact-work term ½ ε_c λcᵀ Wcc λc, scaled like ε (0: the paper's QPCC)")
+      ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--dump-qpcc", o->dump_qpcc, "write the QPCC of this step (softinv-qpcc-1)");

@@ -49,6 +49,7 @@ struct MeshContactModel {
 struct ControlSettings {
   double energy_weight = 0.0;            ///< ε of the mechanical-work term
   bool scale_energy_weight = true;       ///< ε ← ε ‖Q‖∞ / ‖Waa‖∞, as the reference implementation
+  double contact_energy_weight = 0.0;    ///< ε_c of the contact-work variant (qpcc::Problem); 0: the paper's
   std::optional<double> min_total_normal_force;  ///< Σ λn ≥ this, mN
 };
 

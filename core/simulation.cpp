@@ -256,6 +256,7 @@ void Simulation::fill_problem() {
   }
   problem_.energy_weight = scene_.control.energy_weight;
   problem_.scale_energy_weight = scene_.control.scale_energy_weight;
+  problem_.contact_energy_weight = scene_.control.contact_energy_weight;
   problem_.min_total_normal_force = contacts_.empty() ? std::nullopt : scene_.control.min_total_normal_force;
 }
 

@@ -147,6 +147,8 @@ ProblemFile problem_from_json(const json& j, const std::string& source) {
   }
   p.energy_weight = rd.number(rd.at("energy_weight"), "energy_weight");
   p.scale_energy_weight = false;  // a file stores ε as used
+  if (j.contains("contact_energy_weight"))  // absent in files written before the contact-work variant: 0
+    p.contact_energy_weight = rd.number(rd.at("contact_energy_weight"), "contact_energy_weight");
   p.min_total_normal_force = rd.number_or_null(rd.at("min_total_normal_force"), "min_total_normal_force");
   try {
     validate(p);
@@ -189,6 +191,7 @@ json problem_to_json(const Problem& p, const std::optional<WarmStart>& warm_star
   }
   j["actuators"] = acts;
   j["energy_weight"] = effective_energy_weight(p);  // ε as used: replaying the file solves the same QPCC
+  j["contact_energy_weight"] = effective_contact_energy_weight(p);
   j["min_total_normal_force"] = number_or_null(p.min_total_normal_force);
   if (warm_start) j["warm_start"] = {{"lambda", vector_json(warm_start->lambda)}, {"sticking", sticking_json(warm_start->sticking)}};
   return j;

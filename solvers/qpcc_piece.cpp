@@ -17,7 +17,8 @@ const ActuatorLimits& limits_of(const Problem& p, Index a) {
   return p.actuators.empty() ? kNone : p.actuators[static_cast<std::size_t>(a)];
 }
 
-/// H = Eᵀ D E + ε Waa (actuator block), g = Eᵀ D δe_free, with E = W_{e,x}; and the constant of f.
+/// H = Eᵀ D E + ε Waa (actuator block) + ε_c Wcc (contact block), g = Eᵀ D δe_free, with E = W_{e,x}; and the
+/// constant of f.
 void build_objective(const Problem& p, Workspace& ws) {
   const Index ne = p.n_effector_rows, na = p.n_actuators, n = p.n_variables();
   const auto E = p.W.block(0, ne, ne, n);
@@ -31,7 +32,12 @@ void build_objective(const Problem& p, Workspace& ws) {
   ws.qp.g.noalias() = ws.weighted_E.transpose() * de;
   ws.objective_constant = 0.5 * de.dot(ws.weights.cwiseProduct(de));
   ws.effective_energy_weight = effective_energy_weight(p, ws.qp.H);
+  const double contact_weight = effective_contact_energy_weight(p, ws.qp.H);  // before H gains the ε terms
   ws.qp.H.topLeftCorner(na, na) += ws.effective_energy_weight * p.W.block(ne, ne, na, na);
+  if (contact_weight > 0) {
+    const Index nc3 = n - na;
+    ws.qp.H.bottomRightCorner(nc3, nc3) += contact_weight * p.W.block(ne + na, ne + na, nc3, nc3);
+  }
   ws.qp.h_norm = n ? ws.qp.H.lpNorm<Eigen::Infinity>() : 0.0;  // once per QPCC: every piece has this H
 }
 

@@ -66,6 +66,8 @@ void validate(const Problem& p) {
   for (std::size_t i = 0; i < p.actuators.size(); ++i) validate_actuator(p.actuators[i], i);
   expect(std::isfinite(p.energy_weight) && p.energy_weight >= 0, "energy_weight", [] { return "a finite ε ≥ 0"; },
          [&] { return std::to_string(p.energy_weight); });
+  expect(std::isfinite(p.contact_energy_weight) && p.contact_energy_weight >= 0, "contact_energy_weight",
+         [] { return "a finite ε_c ≥ 0"; }, [&] { return std::to_string(p.contact_energy_weight); });
   expect(!p.min_total_normal_force || std::isfinite(*p.min_total_normal_force), "min_total_normal_force",
          [] { return "a finite number or none"; }, [] { return "a NaN or infinity"; });
 }
@@ -77,12 +79,29 @@ double effective_energy_weight(const Problem& p, const Eigen::MatrixXd& Q) {
   return waa > 0 ? p.energy_weight * Q.lpNorm<Eigen::Infinity>() / waa : p.energy_weight;
 }
 
-double effective_energy_weight(const Problem& p) {
+double effective_contact_energy_weight(const Problem& p, const Eigen::MatrixXd& Q) {
+  const Index ne = p.n_effector_rows, na = p.n_actuators, nc3 = 3 * p.n_contacts;
+  if (!p.scale_energy_weight || nc3 == 0) return p.contact_energy_weight;
+  const double wcc = p.W.block(ne + na, ne + na, nc3, nc3).lpNorm<Eigen::Infinity>();
+  return wcc > 0 ? p.contact_energy_weight * Q.lpNorm<Eigen::Infinity>() / wcc : p.contact_energy_weight;
+}
+
+namespace {
+
+/// Q = W_{e,x}ᵀ diag(w) W_{e,x} (allocates).
+Eigen::MatrixXd effector_hessian(const Problem& p) {
   const Index ne = p.n_effector_rows, n = p.n_variables();
   const auto E = p.W.block(0, ne, ne, n);
   const Eigen::VectorXd w = p.effector_weights.size() ? p.effector_weights : Eigen::VectorXd::Ones(ne);
-  const Eigen::MatrixXd Q = E.transpose() * w.asDiagonal() * E;
-  return effective_energy_weight(p, Q);
+  return E.transpose() * w.asDiagonal() * E;
+}
+
+}  // namespace
+
+double effective_energy_weight(const Problem& p) { return effective_energy_weight(p, effector_hessian(p)); }
+
+double effective_contact_energy_weight(const Problem& p) {
+  return effective_contact_energy_weight(p, effector_hessian(p));
 }
 
 }  // namespace softinv::qpcc

@@ -30,6 +30,7 @@ Problem sample() {
   p.actuators[1].disp_max.reset();  // a null bound
   p.min_total_normal_force = 0.01;
   p.effector_weights = Eigen::Vector3d(1.0, 2.0, 0.5);
+  p.contact_energy_weight = 0.03;
   return p;
 }
 
@@ -60,6 +61,7 @@ TEST(QpccJson, ProblemRoundTripsExactly) {
   }
   EXPECT_FALSE(q.actuators[1].disp_max.has_value());
   EXPECT_EQ(q.energy_weight, p.energy_weight);
+  EXPECT_EQ(q.contact_energy_weight, p.contact_energy_weight);
   EXPECT_FALSE(q.scale_energy_weight);
   EXPECT_EQ(q.min_total_normal_force, p.min_total_normal_force);
   ASSERT_TRUE(file.warm_start.has_value());
