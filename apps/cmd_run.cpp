@@ -111,8 +111,9 @@ void add_run_command(CLI::App& app) {
          "trunk-cup: minimum spacing of the cup's contact nodes, mm (0: every surface node; < 0: the "
          "paper's contact resolution at every --size)")
       ->capture_default_str();
-  cmd->add_option("--contact-energy-weight", o->contact_energy_weight,
-                  "QPCC variant: ε_c of a contact-work term ½ ε_c λcᵀ Wcc λc, scaled like ε (0: the paper's QPCC)")
+  cmd->add_option(
+         "--contact-energy-weight", o->contact_energy_weight,
+         "QPCC variant: ε_c of a contact-work term ½ ε_c λcᵀ Wcc λc, scaled like ε (0: the paper's QPCC)")
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();

@@ -66,8 +66,9 @@ void validate(const Problem& p) {
   for (std::size_t i = 0; i < p.actuators.size(); ++i) validate_actuator(p.actuators[i], i);
   expect(std::isfinite(p.energy_weight) && p.energy_weight >= 0, "energy_weight", [] { return "a finite ε ≥ 0"; },
          [&] { return std::to_string(p.energy_weight); });
-  expect(std::isfinite(p.contact_energy_weight) && p.contact_energy_weight >= 0, "contact_energy_weight",
-         [] { return "a finite ε_c ≥ 0"; }, [&] { return std::to_string(p.contact_energy_weight); });
+  expect(
+      std::isfinite(p.contact_energy_weight) && p.contact_energy_weight >= 0, "contact_energy_weight",
+      [] { return "a finite ε_c ≥ 0"; }, [&] { return std::to_string(p.contact_energy_weight); });
   expect(!p.min_total_normal_force || std::isfinite(*p.min_total_normal_force), "min_total_normal_force",
          [] { return "a finite number or none"; }, [] { return "a NaN or infinity"; });
 }

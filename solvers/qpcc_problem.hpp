@@ -42,10 +42,10 @@ struct Problem {
   /// Use ε ‖Q‖∞ / ‖Waa‖∞ instead of ε, Q = W_{e,x}ᵀ diag(w) W_{e,x} (the reference implementation's scaling,
   /// see solvers/README.md); the default, as core::ControlSettings. A problem read from a file has it off.
   bool scale_energy_weight = true;
-  /// ε_c ≥ 0 of a contact-work term ½ ε_c λcᵀ Wcc λc, Wcc the contact block of W (a variant: SoftRobots.Inverse
-  /// can put its energy term on the actuator and contact block). It keeps contact forces from growing where
-  /// they barely move the effectors. Scaled like ε, by ‖Q‖∞ / ‖Wcc‖∞, when scale_energy_weight. 0 (the default):
-  /// the paper's QPCC.
+  /// ε_c ≥ 0 of a contact-work term ½ ε_c λcᵀ Wcc λc, Wcc the contact block of W (a variant:
+  /// SoftRobots.Inverse can put its energy term on the actuator and contact block). It keeps contact forces
+  /// from growing where they barely move the effectors. Scaled like ε, by ‖Q‖∞ / ‖Wcc‖∞, when
+  /// scale_energy_weight. 0 (the default): the paper's QPCC.
   double contact_energy_weight = 0.0;
   std::optional<double> min_total_normal_force;  ///< Σ λn ≥ this (force units), or none
 
@@ -63,8 +63,8 @@ void validate(const Problem& problem);
 double effective_energy_weight(const Problem& problem, const Eigen::MatrixXd& Q);
 /// The same, forming Q (allocates): for dumps, which store ε as used.
 double effective_energy_weight(const Problem& problem);
-/// ε_c as used: contact_energy_weight, times ‖Q‖∞ / ‖Wcc‖∞ when scale_energy_weight (unscaled when Wcc is zero
-/// or there are no contacts). @param[in] Q  as for effective_energy_weight
+/// ε_c as used: contact_energy_weight, times ‖Q‖∞ / ‖Wcc‖∞ when scale_energy_weight (unscaled when Wcc is
+/// zero or there are no contacts). @param[in] Q  as for effective_energy_weight
 double effective_contact_energy_weight(const Problem& problem, const Eigen::MatrixXd& Q);
 /// The same, forming Q (allocates).
 double effective_contact_energy_weight(const Problem& problem);

@@ -32,7 +32,8 @@ double contact_work(const Problem& p, const Result& r) {
 double objective(const Problem& p, const Result& r) {
   const Index ne = p.n_effector_rows, na = p.n_actuators;
   const auto la = r.lambda.head(na);
-  return 0.5 * r.delta.head(ne).squaredNorm() + 0.5 * r.effective_energy_weight * la.dot(p.W.block(ne, ne, na, na) * la) +
+  return 0.5 * r.delta.head(ne).squaredNorm() +
+         0.5 * r.effective_energy_weight * la.dot(p.W.block(ne, ne, na, na) * la) +
          0.5 * softinv::qpcc::effective_contact_energy_weight(p) * contact_work(p, r);
 }
 
@@ -60,8 +61,8 @@ TEST(QpccContactEnergy, ContactWorkNeverGrowsWithTheWeightAtTheGlobalOptimum) {
         softinv::qpcc::Workspace ws;
         Result r;
         enumerate.solve(p, {}, ws, r);
-        const std::string where = "nc " + std::to_string(nc) + " seed " + std::to_string(seed) + " eps_c " +
-                                  std::to_string(eps_c);
+        const std::string where =
+            "nc " + std::to_string(nc) + " seed " + std::to_string(seed) + " eps_c " + std::to_string(eps_c);
         ASSERT_EQ(r.status, Status::solved) << where;
         EXPECT_NEAR(r.objective, objective(p, r), 1e-9 * (1.0 + std::abs(r.objective))) << where;
         const double work = contact_work(p, r);
@@ -94,7 +95,8 @@ TEST(QpccContactEnergy, PivotingStaysFeasibleAndStationaryWithTheTerm) {
 
 TEST(QpccContactEnergy, NegativeOrNonFiniteWeightIsRejected) {
   Problem p = random_problem(2, 0);
-  for (const double bad : {-1e-3, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+  for (const double bad :
+       {-1e-3, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     p.contact_energy_weight = bad;
     EXPECT_THROW(softinv::qpcc::validate(p), softinv::InvalidArgument) << bad;
   }
