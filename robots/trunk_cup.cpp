@@ -54,9 +54,9 @@ double smooth_ramp(int s, int len) {
 /// (subsample_nodes, nodes in index order) it keeps 813 of 2479, 1502 of 5035, 1760 of 7697 and 1608 of 15081
 /// surface nodes at sizes 2, 4, 8, 16. The full scenario (215 steps, 2026-12-18) holds the cup at every size
 /// with it: com error 0.98, 0.14, 0.15, 0.11 mm at sizes 2, 4, 8, 16 (contact variables 58, 134, 145, 143).
-/// Measured and left out: 2.5 mm (the size-8 grasp chatters and drops the cup, as with every node: com
-/// error 6.3 mm in 80 steps) and 2 mm (size 16: 387 contact variables, com error 0.59 mm, step 2.1 s
-/// against 1.6 s, one thread).
+/// Measured and left out: 2.5 mm (the size-8 grasp chatters and drops the cup; with every node it chatters
+/// too, com error 6.3 mm in 80 steps) and 2 mm (size 16: 387 contact variables, com error 0.59 mm, step
+/// 2.1 s against 1.6 s, one thread).
 constexpr double kPaperContactSpacing = 3.0;
 
 /// Spacing of the contact candidate nodes, mm: options.contact_spacing, or where it is < 0 the paper's
