@@ -14,7 +14,7 @@ namespace softinv {
 /// Greedy Poisson-disk sample of `nodes`: each node, in the given order, is kept unless a node already kept
 /// lies closer than `spacing` to it. So kept nodes are pairwise at least `spacing` apart, and every node left
 /// out is closer than `spacing` to a kept one (the sample covers the set). spacing = 0 keeps every node.
-/// Deterministic (a spatial hash of cell `spacing`; no randomness), O(#nodes).
+/// Deterministic (no randomness); the candidates near each node come from an AabbTree over them.
 /// @param[in] V        (#V × 3) node positions, mm, finite
 /// @param[in] nodes    node indices into V, each in [0, #V), in the order of preference
 /// @param[in] spacing  minimum distance between kept nodes, mm, finite and ≥ 0

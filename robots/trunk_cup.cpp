@@ -171,15 +171,16 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
   // node sets are sampled at the paper's contact resolution (contact_spacing): the refined cup's every
   // surface node made 1115 contact variables at size 16, whose QPCC hit its 3 s budget (paper/README.md,
   // Scaling).
-  std::vector<Index> trunk_nodes;
-  const double z_open = cup.V.col(2).minCoeff() - scenario.alarm_distance;
-  for (const Index i : surface_nodes(trunk.surface)) {
-    if (trunk.V(i, 2) >= z_open) trunk_nodes.push_back(i);
-  }
   const double spacing = contact_spacing(options);
-  trunk_nodes = subsample_nodes(trunk.V, trunk_nodes, spacing);
   scene_.mesh_contacts.push_back({1, subsample_nodes(cup.V, surface_nodes(cup.surface), spacing), 0});
-  if (scenario.trunk_nodes_against_cup) scene_.mesh_contacts.push_back({0, std::move(trunk_nodes), 1});
+  if (scenario.trunk_nodes_against_cup) {
+    std::vector<Index> trunk_nodes;
+    const double z_open = cup.V.col(2).minCoeff() - scenario.alarm_distance;
+    for (const Index i : surface_nodes(trunk.surface)) {
+      if (trunk.V(i, 2) >= z_open) trunk_nodes.push_back(i);
+    }
+    scene_.mesh_contacts.push_back({0, subsample_nodes(trunk.V, trunk_nodes, spacing), 1});
+  }
   scene_.proximity = {scenario.alarm_distance, scenario.contact_distance};
   // StepStart, as SOFA: pairs within the alarm distance at the step's start, not those the free fall (h² g ≈ 1 mm a step)
   // brings together, so that a small alarm distance keeps the resting contacts without adding new ones.

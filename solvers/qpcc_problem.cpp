@@ -73,18 +73,25 @@ void validate(const Problem& p) {
          [] { return "a finite number or none"; }, [] { return "a NaN or infinity"; });
 }
 
+namespace {
+
+/// `weight` times ‖Q‖∞ / ‖W(b, b)‖∞ for the diagonal block b = [begin, begin + size) of W, when the problem
+/// scales its energy weights; `weight` unscaled otherwise, for an empty or zero block, or a zero weight.
+double scaled_weight(const Problem& p, double weight, const Eigen::MatrixXd& Q, Index begin, Index size) {
+  if (!p.scale_energy_weight || weight == 0.0 || size == 0) return weight;
+  const double block = p.W.block(begin, begin, size, size).lpNorm<Eigen::Infinity>();
+  return block > 0 ? weight * Q.lpNorm<Eigen::Infinity>() / block : weight;
+}
+
+}  // namespace
+
 double effective_energy_weight(const Problem& p, const Eigen::MatrixXd& Q) {
-  const Index ne = p.n_effector_rows, na = p.n_actuators;
-  if (!p.scale_energy_weight || na == 0 || p.n_variables() == 0) return p.energy_weight;
-  const double waa = p.W.block(ne, ne, na, na).lpNorm<Eigen::Infinity>();
-  return waa > 0 ? p.energy_weight * Q.lpNorm<Eigen::Infinity>() / waa : p.energy_weight;
+  return p.n_variables() == 0 ? p.energy_weight
+                              : scaled_weight(p, p.energy_weight, Q, p.n_effector_rows, p.n_actuators);
 }
 
 double effective_contact_energy_weight(const Problem& p, const Eigen::MatrixXd& Q) {
-  const Index ne = p.n_effector_rows, na = p.n_actuators, nc3 = 3 * p.n_contacts;
-  if (!p.scale_energy_weight || nc3 == 0) return p.contact_energy_weight;
-  const double wcc = p.W.block(ne + na, ne + na, nc3, nc3).lpNorm<Eigen::Infinity>();
-  return wcc > 0 ? p.contact_energy_weight * Q.lpNorm<Eigen::Infinity>() / wcc : p.contact_energy_weight;
+  return scaled_weight(p, p.contact_energy_weight, Q, p.n_effector_rows + p.n_actuators, 3 * p.n_contacts);
 }
 
 namespace {
