@@ -44,7 +44,8 @@ std::vector<Index> subsample_nodes(const Eigen::MatrixX3d& V, std::span<const In
     near.clear();
     tree.query_ball(p, spacing, near);
     const bool covered = std::any_of(near.begin(), near.end(), [&](Index q) {
-      return is_kept[static_cast<std::size_t>(q)] && (V.row(nodes[static_cast<std::size_t>(q)]).transpose() - p).norm() < spacing;
+      return is_kept[static_cast<std::size_t>(q)] &&
+             (V.row(nodes[static_cast<std::size_t>(q)]).transpose() - p).norm() < spacing;
     });
     if (covered) continue;
     is_kept[k] = 1;
