@@ -23,8 +23,9 @@ namespace softinv::cpu {
 
 namespace {
 
-/// Entries of P Hᵀ (n · m) from which W is computed with all OpenMP threads (about 5 ms of one core's work).
-constexpr Index kParallelWork = 1'000'000;
+/// Entries of P Hᵀ (n · m) from which W is computed with all OpenMP threads (about 1 ms of one core's work;
+/// the cup's 3,771 DoFs × 100 rows take 2.5 ms on one core, 1.6 ms on two).
+constexpr Index kParallelWork = 200'000;
 
 /// A cholmod_common that is started and finished with its owner.
 class Common {
@@ -42,6 +43,18 @@ class Common {
       c_.method[0].ordering = ordering == CholmodOrdering::Metis ? CHOLMOD_METIS : CHOLMOD_AMD;
     }
     c_.postorder = 1;
+    // Relaxed supernodal amalgamation, coarser than CHOLMOD's default (nrelax 4/16/48, zrelax 0.8/0.1/0.05):
+    // a soft robot's supernodes are small, and CHOLMOD's time there goes to per-supernode overhead (BLAS
+    // calls of a few columns, OpenMP region entries, scatter) rather than to flops. Factor + W, medians,
+    // interleaved runs (2-core AMD EPYC): trunk 2.49 -> 1.98 ms, wheel 3.73 -> 3.03 ms, the trunk and cup
+    // side by side 11.2-11.5 -> 9.3-9.4 ms; 4x box 29.0 -> 27.6 ms, 16x box 219 -> 219 ms (its supernodes
+    // are large already; the correction's solve is 1-3 ms slower there).
+    c_.nrelax[0] = 16;
+    c_.nrelax[1] = 64;
+    c_.nrelax[2] = 128;
+    c_.zrelax[0] = 0.8;
+    c_.zrelax[1] = 0.2;
+    c_.zrelax[2] = 0.1;
   }
   ~Common() { cholmod_finish(&c_); }
   Common(const Common&) = delete;

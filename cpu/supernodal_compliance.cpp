@@ -104,6 +104,24 @@ void SupernodalCompliance::multiply_block_pair(Index bi, Index bj) {
   }
 }
 
+namespace {
+
+/// Runs f(b) for b < count on `num_threads` threads. Inside a parallel region (the bodies side by side,
+/// core/simulation.cpp) the blocks become tasks of the enclosing team instead, so that a thread whose body is
+/// done takes blocks of a larger body's product rather than waiting at the region's barrier.
+template <class F>
+void for_each_block(Index count, int num_threads, const F& f) {
+  if (num_threads > 1 && omp_in_parallel() != 0 && omp_get_num_threads() > 1) {
+#pragma omp taskloop grainsize(1)
+    for (Index b = 0; b < count; ++b) f(b);
+  } else {
+#pragma omp parallel for num_threads(num_threads) schedule(dynamic) if (num_threads > 1)
+    for (Index b = 0; b < count; ++b) f(b);
+  }
+}
+
+}  // namespace
+
 void SupernodalCompliance::compute(const cholmod_factor& L, const SparseRowMatrix& H, Eigen::MatrixXd& W,
                                    int num_threads) {
   if (static_cast<Index>(L.n) != n_ || static_cast<Index>(L.nsuper) != nsuper_ || !L.is_super || !L.is_ll)
@@ -111,19 +129,17 @@ void SupernodalCompliance::compute(const cholmod_factor& L, const SparseRowMatri
   m_ = H.rows();
   blocks_ = (m_ + kBlockRows - 1) / kBlockRows;
   scatter_sorted_rows(H);
-  tmp_.resize(static_cast<std::size_t>(std::max(num_threads, 1)));
-#pragma omp parallel for num_threads(num_threads) schedule(dynamic)
-  for (Index b = 0; b < blocks_; ++b) forward_solve_block(L, b, tmp_[static_cast<std::size_t>(omp_get_thread_num())]);
+  tmp_.resize(static_cast<std::size_t>(std::max({num_threads, omp_get_num_threads(), 1})));
+  for_each_block(blocks_, num_threads,
+                 [&](Index b) { forward_solve_block(L, b, tmp_[static_cast<std::size_t>(omp_get_thread_num())]); });
   const auto visited = std::count(active_.begin(), active_.end(), char{1});
   visited_fraction_ = active_.empty() ? 0.0 : static_cast<double>(visited) / static_cast<double>(active_.size());
   if (W_sorted_.rows() != m_) W_sorted_.resize(m_, m_);
-  const Index pairs = blocks_ * (blocks_ + 1) / 2;
-#pragma omp parallel for num_threads(num_threads) schedule(dynamic)
-  for (Index p = 0; p < pairs; ++p) {
+  for_each_block(blocks_ * (blocks_ + 1) / 2, num_threads, [&](Index p) {
     Index bi = 0;  // pair p = (bi, bj) with bj ≤ bi, row by row
     while ((bi + 1) * (bi + 2) / 2 <= p) ++bi;
     multiply_block_pair(bi, p - bi * (bi + 1) / 2);
-  }
+  });
   if (W.rows() != m_ || W.cols() != m_) W.resize(m_, m_);
   for (Index b = 0; b < m_; ++b)
     for (Index a = b; a < m_; ++a)

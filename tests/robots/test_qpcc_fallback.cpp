@@ -74,6 +74,11 @@ std::vector<StepRecord> run(const qpcc::Solver& solver, int steps, double& max_m
 // ~866 mm in one step (δ = W λ + δ_free).
 constexpr double kFreeFall = 6.0 * 0.01 * 0.01 * 9810.0;  // mm
 constexpr double kLaunch = 100.0;                        // mm, far below the refused point's 866 mm
+// Σ λn of the sticking contacts at steps 2 and 3, mN (measured: 961 and 1922 with the held actuation's
+// fallback, 1019 and 1955 with the QPCC without its grasp objective). At step 1 the solution puts no force
+// on the ground (the softinv run's pivoting QPCC: no sticking contact with cpu, one of 3e-10 mN with
+// cpu-ref), so step 1 is not checked: the sign of its force is round-off.
+constexpr double kCarried = 100.0;
 
 TEST(QpccFallback, FailedQpccIsReplacedByTheContactsOnlySolveWithHeldActuation) {
   const FailingSolver solver(false);
@@ -88,7 +93,9 @@ TEST(QpccFallback, FailedQpccIsReplacedByTheContactsOnlySolveWithHeldActuation) 
     EXPECT_EQ(r.fallback_status, qpcc::Status::solved) << "step " << r.step;
     // Held: no stiffness change, and the cavity's pressure stays at its previous (zero) value.
     EXPECT_EQ(r.actuation.lpNorm<Eigen::Infinity>(), 0.0) << "step " << r.step;
-    EXPECT_GT(r.normal_force_sum, 0.0) << "step " << r.step;  // the ground still carries the body
+    if (r.step >= 2) {
+      EXPECT_GT(r.normal_force_sum, kCarried) << "step " << r.step;  // the ground carries the body
+    }
   }
   EXPECT_LT(max_move, 0.5 * kFreeFall);
 }
@@ -125,7 +132,9 @@ TEST(QpccFallback, UnreachableMinimumNormalForceStillLeavesTheContactsSolved) {
     EXPECT_EQ(r.status, qpcc::Status::infeasible) << "step " << k;
     EXPECT_EQ(r.correction, CorrectionSource::qpcc_without_min_normal_force) << "step " << k;
     EXPECT_EQ(r.fallback_status, qpcc::Status::solved) << "step " << k;
-    EXPECT_GT(r.normal_force_sum, 0.0) << "step " << k;
+    if (k >= 2) {
+      EXPECT_GT(r.normal_force_sum, kCarried) << "step " << k;
+    }
     EXPECT_LT(r.normal_force_sum, 1.0e6) << "step " << k;
   }
 }
