@@ -33,7 +33,9 @@ void SupernodalCompliance::analyze(const cholmod_factor& L) {
   for (Index k = 0; k < n_; ++k) iperm_[static_cast<std::size_t>(perm[k])] = static_cast<int>(k);
 }
 
-/// Z = P Hᵀ with the rows of H sorted by their deepest (first) pivot; marks the supernodes they touch.
+/// Z = P Hᵀ with the rows of H sorted by their deepest (first) pivot, on each block's reach only: marks the
+/// supernodes its rows touch and their ancestors (children before parents), zeroes Z there (the rest of Z
+/// is never read), then scatters H.
 void SupernodalCompliance::scatter_sorted_rows(const SparseRowMatrix& H) {
   std::vector<int> key(static_cast<std::size_t>(m_), static_cast<int>(n_));
   for (Index i = 0; i < m_; ++i)
@@ -45,16 +47,26 @@ void SupernodalCompliance::scatter_sorted_rows(const SparseRowMatrix& H) {
     return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)];
   });
   if (Z_.rows() != n_ || Z_.cols() != m_) Z_.resize(n_, m_);
-  Z_.setZero();
   active_.assign(static_cast<std::size_t>(blocks_ * nsuper_), 0);
   for (Index a = 0; a < m_; ++a) {
     char* active = active_.data() + (a / kBlockRows) * nsuper_;
-    for (SparseRowMatrix::InnerIterator it(H, order_[static_cast<std::size_t>(a)]); it; ++it) {
-      const int k = iperm_[static_cast<std::size_t>(it.col())];
-      Z_(k, a) += it.value();
-      active[col_super_[static_cast<std::size_t>(k)]] = 1;
+    for (SparseRowMatrix::InnerIterator it(H, order_[static_cast<std::size_t>(a)]); it; ++it)
+      active[col_super_[static_cast<std::size_t>(iperm_[static_cast<std::size_t>(it.col())])]] = 1;
+  }
+  for (Index b = 0; b < blocks_; ++b) {
+    char* active = active_.data() + b * nsuper_;
+    const Index c0 = block_begin(b), w = block_begin(b + 1) - c0;
+    for (Index s = 0; s < nsuper_; ++s) {
+      if (!active[s]) continue;
+      const int parent = parent_[static_cast<std::size_t>(s)];
+      if (parent >= 0) active[parent] = 1;  // a parent comes after its children
+      const Index k1 = super_[static_cast<std::size_t>(s)], ncols = super_[static_cast<std::size_t>(s) + 1] - k1;
+      Z_.block(k1, c0, ncols, w).setZero();
     }
   }
+  for (Index a = 0; a < m_; ++a)
+    for (SparseRowMatrix::InnerIterator it(H, order_[static_cast<std::size_t>(a)]); it; ++it)
+      Z_(iperm_[static_cast<std::size_t>(it.col())], a) += it.value();
 }
 
 /// Z_b ← L⁻¹ Z_b for the columns of block b, over the supernodes of its reach (children before parents).
@@ -65,7 +77,7 @@ void SupernodalCompliance::forward_solve_block(const cholmod_factor& L, Index bl
   const int* rows = static_cast<const int*>(L.s);
   const double* x = static_cast<const double*>(L.x);
   const Index c0 = block_begin(block), w = block_begin(block + 1) - c0;
-  char* active = active_.data() + block * nsuper_;
+  const char* active = active_.data() + block * nsuper_;
   for (Index s = 0; s < nsuper_; ++s) {
     if (!active[s]) continue;
     const Index k1 = super[s], ncols = super[s + 1] - super[s], nrows = pi[s + 1] - pi[s];
@@ -78,7 +90,6 @@ void SupernodalCompliance::forward_solve_block(const cholmod_factor& L, Index bl
     blas::gemm(false, false, below, w, ncols, 1.0, Ls + ncols, nrows, Zs, n_, 0.0, tmp.data(), below);
     const int* r = rows + pi[s] + ncols;
     for (Index i = 0; i < below; ++i) Z_.row(r[i]).segment(c0, w) -= tmp.row(i);
-    active[parent_[static_cast<std::size_t>(s)]] = 1;
   }
 }
 
