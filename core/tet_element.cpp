@@ -132,25 +132,30 @@ double tet_force(const TetRest& rest, const std::array<Vec3, 4>& X, const std::a
   return 0.5 * rest.volume * (sigma.array() * eps.array()).sum();
 }
 
-Mat12 tet_linear_stiffness(const TetRest& rest, const Lame& lame) {
+namespace {
+
+/// K's block (i, j) = V (λ gᵢ gⱼᵀ + μ gⱼ gᵢᵀ + μ (gᵢ · gⱼ) I) for the gradients g (rest or rotated).
+Mat12 isotropic_stiffness(const std::array<Vec3, 4>& g, double volume, const Lame& lame) {
   Mat12 K;
   for (int i = 0; i < 4; ++i) {
     for (int j = 0; j < 4; ++j) {
-      const Vec3& gi = rest.grad[i];
-      const Vec3& gj = rest.grad[j];
-      K.block<3, 3>(3 * i, 3 * j) = rest.volume * (lame.lambda * gi * gj.transpose() + lame.mu * gj * gi.transpose() +
-                                                   lame.mu * gi.dot(gj) * Mat3::Identity());
+      K.block<3, 3>(3 * i, 3 * j) = volume * (lame.lambda * g[i] * g[j].transpose() + lame.mu * g[j] * g[i].transpose() +
+                                              lame.mu * g[i].dot(g[j]) * Mat3::Identity());
     }
   }
   return K;
 }
 
+}  // namespace
+
+Mat12 tet_linear_stiffness(const TetRest& rest, const Lame& lame) { return isotropic_stiffness(rest.grad, rest.volume, lame); }
+
 Mat12 tet_corotated_stiffness(const TetRest& rest, const Mat3& R, const Lame& lame) {
-  Mat12 K = tet_linear_stiffness(rest, lame);
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) K.block<3, 3>(3 * i, 3 * j) = R * K.block<3, 3>(3 * i, 3 * j) * R.transpose();
-  }
-  return K;
+  // R K₀ Rᵀ block by block: R (gᵢ gⱼᵀ) Rᵀ = (R gᵢ)(R gⱼ)ᵀ, R I Rᵀ = I and gᵢ · gⱼ = R gᵢ · R gⱼ, so it is K₀
+  // of the rotated gradients (a third of the flops of rotating K₀'s 16 blocks).
+  std::array<Vec3, 4> g;
+  for (int i = 0; i < 4; ++i) g[i] = R * rest.grad[i];
+  return isotropic_stiffness(g, rest.volume, lame);
 }
 
 Mat12 tet_exact_stiffness(const TetRest& rest, const std::array<Vec3, 4>& X, const std::array<Vec3, 4>& x,
