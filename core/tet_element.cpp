@@ -134,13 +134,22 @@ double tet_force(const TetRest& rest, const std::array<Vec3, 4>& X, const std::a
 
 namespace {
 
-/// K's block (i, j) = V (λ gᵢ gⱼᵀ + μ gⱼ gᵢᵀ + μ (gᵢ · gⱼ) I) for the gradients g (rest or rotated).
+/// K's block (i, j) = V (λ gᵢ gⱼᵀ + μ gⱼ gᵢᵀ + μ (gᵢ · gⱼ) I) for the gradients g (rest or rotated); block
+/// (j, i) is its transpose.
 Mat12 isotropic_stiffness(const std::array<Vec3, 4>& g, double volume, const Lame& lame) {
+  const double l = volume * lame.lambda;
+  const double m = volume * lame.mu;
   Mat12 K;
   for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) {
-      K.block<3, 3>(3 * i, 3 * j) = volume * (lame.lambda * g[i] * g[j].transpose() + lame.mu * g[j] * g[i].transpose() +
-                                              lame.mu * g[i].dot(g[j]) * Mat3::Identity());
+    for (int j = i; j < 4; ++j) {
+      const double d = m * g[i].dot(g[j]);
+      for (int c = 0; c < 3; ++c) {
+        for (int r = 0; r < 3; ++r) {
+          const double v = l * g[i][r] * g[j][c] + m * g[j][r] * g[i][c] + (r == c ? d : 0.0);
+          K(3 * i + r, 3 * j + c) = v;
+          K(3 * j + c, 3 * i + r) = v;
+        }
+      }
     }
   }
   return K;
