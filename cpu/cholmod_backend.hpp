@@ -20,7 +20,9 @@ enum class CholmodOrdering {
 
 struct CholmodOptions {
   CholmodOrdering ordering = CholmodOrdering::Best;
-  /// Threads for the blocked solve and product; 0 = all (omp_get_max_threads()) when n·m ≥ 10⁶, else one.
+  /// Threads for the blocked solve and product; 0 = all (omp_get_max_threads()) when n·m ≥ 2·10⁵, else one.
+  /// Called inside a parallel region of several threads (bodies side by side), the blocks become tasks of
+  /// that region's team instead.
   int num_threads = 0;
 };
 

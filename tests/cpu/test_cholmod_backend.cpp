@@ -147,6 +147,35 @@ INSTANTIATE_TEST_SUITE_P(CpuBackends, BadInput, ::testing::Values(BackendKind::C
 
 /// BLAS gets every thread only for a large factorisation outside a parallel region (inside one, the bodies
 /// already take the cores).
+// Two bodies side by side, one OpenMP thread each (as core/simulation.cpp runs them): the blocked solve's
+// blocks are then tasks of the two-thread team, taken by whichever thread is free. Every block is computed
+// by the same operations wherever it runs, so W must be bitwise the W of the same backend called alone
+// (a block buffer shared by two threads, or a lost block, breaks that), and equivalent to cpu-ref.
+TEST(CholmodBackend, BodiesSideBySideGiveTheSameComplianceAsAlone) {
+  const test::TestBody bodies[2] = {box_body(60, 12, 12, 3), box_body(40, 20, 10, 2.5)};
+  SparseRowMatrix H[2];
+  std::unique_ptr<ComplianceBackend> backends[2];
+  Eigen::MatrixXd alone[2], side_by_side[2];
+  for (int b = 0; b < 2; ++b) {
+    H[b] = random_rows(bodies[b].mesh, 150, 17 + b, bodies[b].fixed);
+    ASSERT_GE(bodies[b].A.rows() * H[b].rows(), 200'000) << "too small for the threaded blocks";
+    backends[b] = cpu::make_cholmod_backend({cpu::CholmodOrdering::Best, 2});
+    backends[b]->analyze(bodies[b].A);
+    backends[b]->factorize(bodies[b].A);
+    backends[b]->compliance(H[b], alone[b]);
+    auto ref = cpu::make_reference_backend();
+    EXPECT_LT(relative_error(alone[b], run_backend(*ref, bodies[b].A, H[b]).W), kEquivalenceTol);
+  }
+  for (int repeat = 0; repeat < 5; ++repeat) {
+#pragma omp parallel for num_threads(2) schedule(dynamic, 1)
+    for (int b = 0; b < 2; ++b) {
+      backends[b]->factorize(bodies[b].A);
+      backends[b]->compliance(H[b], side_by_side[b]);
+    }
+    for (int b = 0; b < 2; ++b) EXPECT_EQ((side_by_side[b] - alone[b]).norm(), 0.0) << "body " << b << ", repeat " << repeat;
+  }
+}
+
 TEST(BlasThreads, AllThreadsOnlyForLargeFactorisationsOutsideParallelRegions) {
   EXPECT_EQ(blas_threads_for(2.0 * kThreadedBlasFlops, 4, false), 4);
   EXPECT_EQ(blas_threads_for(2.0 * kThreadedBlasFlops, 4, true), 1);
