@@ -157,7 +157,9 @@ Mat12 isotropic_stiffness(const std::array<Vec3, 4>& g, double volume, const Lam
 
 }  // namespace
 
-Mat12 tet_linear_stiffness(const TetRest& rest, const Lame& lame) { return isotropic_stiffness(rest.grad, rest.volume, lame); }
+Mat12 tet_linear_stiffness(const TetRest& rest, const Lame& lame) {
+  return isotropic_stiffness(rest.grad, rest.volume, lame);
+}
 
 Mat12 tet_corotated_stiffness(const TetRest& rest, const Mat3& R, const Lame& lame) {
   // R K₀ Rᵀ block by block: R (gᵢ gⱼᵀ) Rᵀ = (R gᵢ)(R gⱼ)ᵀ, R I Rᵀ = I and gᵢ · gⱼ = R gᵢ · R gⱼ, so it is K₀

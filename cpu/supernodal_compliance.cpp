@@ -60,7 +60,8 @@ void SupernodalCompliance::scatter_sorted_rows(const SparseRowMatrix& H) {
       if (!active[s]) continue;
       const int parent = parent_[static_cast<std::size_t>(s)];
       if (parent >= 0) active[parent] = 1;  // a parent comes after its children
-      const Index k1 = super_[static_cast<std::size_t>(s)], ncols = super_[static_cast<std::size_t>(s) + 1] - k1;
+      const Index k1 = super_[static_cast<std::size_t>(s)],
+                  ncols = super_[static_cast<std::size_t>(s) + 1] - k1;
       Z_.block(k1, c0, ncols, w).setZero();
     }
   }
@@ -141,8 +142,9 @@ void SupernodalCompliance::compute(const cholmod_factor& L, const SparseRowMatri
   blocks_ = (m_ + kBlockRows - 1) / kBlockRows;
   scatter_sorted_rows(H);
   tmp_.resize(static_cast<std::size_t>(std::max({num_threads, omp_get_num_threads(), 1})));
-  for_each_block(blocks_, num_threads,
-                 [&](Index b) { forward_solve_block(L, b, tmp_[static_cast<std::size_t>(omp_get_thread_num())]); });
+  for_each_block(blocks_, num_threads, [&](Index b) {
+    forward_solve_block(L, b, tmp_[static_cast<std::size_t>(omp_get_thread_num())]);
+  });
   const auto visited = std::count(active_.begin(), active_.end(), char{1});
   visited_fraction_ = active_.empty() ? 0.0 : static_cast<double>(visited) / static_cast<double>(active_.size());
   if (W_sorted_.rows() != m_) W_sorted_.resize(m_, m_);

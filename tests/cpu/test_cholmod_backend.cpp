@@ -172,7 +172,8 @@ TEST(CholmodBackend, BodiesSideBySideGiveTheSameComplianceAsAlone) {
       backends[b]->factorize(bodies[b].A);
       backends[b]->compliance(H[b], side_by_side[b]);
     }
-    for (int b = 0; b < 2; ++b) EXPECT_EQ((side_by_side[b] - alone[b]).norm(), 0.0) << "body " << b << ", repeat " << repeat;
+    for (int b = 0; b < 2; ++b)
+      EXPECT_EQ((side_by_side[b] - alone[b]).norm(), 0.0) << "body " << b << ", repeat " << repeat;
   }
 }
 
