@@ -41,33 +41,59 @@ BlockPattern::BlockPattern(const Eigen::MatrixX4i& T, Index num_nodes) {
     const int* end = inner + outer[c + 1];
     diagonal_[static_cast<std::size_t>(c)] = static_cast<Index>(std::lower_bound(begin, end, c) - inner);
   }
-  by_column_node_.resize(static_cast<std::size_t>(num_nodes));
+  T_ = T;
+  block_offset_.resize(static_cast<std::size_t>(T.rows()));
   for (Index e = 0; e < T.rows(); ++e) {
     for (int b = 0; b < 4; ++b) {
       const int j = T(e, b);
       const auto& aj = adj[static_cast<std::size_t>(j)];
       for (int a = 0; a < 4; ++a) {
         const auto slot = std::lower_bound(aj.begin(), aj.end(), T(e, a)) - aj.begin();
-        by_column_node_[static_cast<std::size_t>(j)].push_back(
-            {static_cast<int>(e), a, b, outer[3 * j] + 3 * static_cast<Index>(slot)});
+        block_offset_[static_cast<std::size_t>(e)][static_cast<std::size_t>(4 * b + a)] =
+            outer[3 * j] + 3 * static_cast<int>(slot);
       }
     }
   }
+  colour_elements(T, num_nodes);
 }
 
-void BlockPattern::assemble(const std::vector<Eigen::Matrix<double, 12, 12>>& Ke, SparseMatrix& M) const {
+/// Greedy colouring in element order: each tet takes the smallest colour no tet sharing one of its nodes has.
+void BlockPattern::colour_elements(const Eigen::MatrixX4i& T, Index num_nodes) {
+  std::vector<std::vector<int>> tets_of_node(static_cast<std::size_t>(num_nodes));
+  for (Index e = 0; e < T.rows(); ++e)
+    for (int a = 0; a < 4; ++a) tets_of_node[static_cast<std::size_t>(T(e, a))].push_back(static_cast<int>(e));
+  std::vector<int> colour(static_cast<std::size_t>(T.rows()), -1);
+  std::vector<Index> taken_by;  // taken_by[c] == e: colour c is used by a neighbour of e
+  for (Index e = 0; e < T.rows(); ++e) {
+    for (int a = 0; a < 4; ++a) {
+      for (int other : tets_of_node[static_cast<std::size_t>(T(e, a))]) {
+        const int c = colour[static_cast<std::size_t>(other)];
+        if (c >= 0) taken_by[static_cast<std::size_t>(c)] = e;
+      }
+    }
+    std::size_t c = 0;
+    while (c < taken_by.size() && taken_by[c] == e) ++c;
+    if (c == taken_by.size()) {
+      taken_by.push_back(-1);
+      colours_.emplace_back();
+    }
+    colour[static_cast<std::size_t>(e)] = static_cast<int>(c);
+    colours_[c].push_back(static_cast<int>(e));
+  }
+}
+
+void BlockPattern::add_element(int e, const Eigen::Matrix<double, 12, 12>& K, SparseMatrix& M) const {
   double* values = M.valuePtr();
   const int* outer = M.outerIndexPtr();
-  const auto num_nodes = static_cast<Index>(by_column_node_.size());
-#pragma omp parallel for schedule(static)
-  for (Index j = 0; j < num_nodes; ++j) {
-    std::fill(values + outer[3 * j], values + outer[3 * j + 3], 0.0);
-    for (const Contribution& c : by_column_node_[static_cast<std::size_t>(j)]) {
-      const auto& K = Ke[static_cast<std::size_t>(c.element)];
+  const auto& offset = block_offset_[static_cast<std::size_t>(e)];
+  for (int b = 0; b < 4; ++b) {
+    const int j = T_(e, b);
+    // column 3j+q starts (outer[3j+q] − outer[3j]) after column 3j; blocks sit at the same slot.
+    const int stride[3] = {0, outer[3 * j + 1] - outer[3 * j], outer[3 * j + 2] - outer[3 * j]};
+    for (int a = 0; a < 4; ++a) {
       for (int q = 0; q < 3; ++q) {
-        // column 3j+q starts (outer[3j+q] − outer[3j]) after column 3j; blocks sit at the same slot.
-        double* dst = values + c.offset + (outer[3 * j + q] - outer[3 * j]);
-        for (int p = 0; p < 3; ++p) dst[p] += K(3 * c.local_a + p, 3 * c.local_b + q);
+        double* dst = values + offset[static_cast<std::size_t>(4 * b + a)] + stride[q];
+        for (int p = 0; p < 3; ++p) dst[p] += K(3 * a + p, 3 * b + q);
       }
     }
   }

@@ -24,7 +24,6 @@ ElasticForce::ElasticForce(const TetMesh& mesh, ElasticModel model, const Eigen:
   validate_mesh(mesh, "ElasticForce");
   rest_.resize(static_cast<std::size_t>(nt));
   rotation_.assign(static_cast<std::size_t>(nt), Eigen::Quaterniond::Identity());
-  element_k_.resize(static_cast<std::size_t>(nt));
   for (Index e = 0; e < nt; ++e) rest_[static_cast<std::size_t>(e)] = make_tet_rest(rest_nodes(e));
 }
 
@@ -81,20 +80,15 @@ double ElasticForce::energy(const Eigen::VectorXd& x) const {
 }
 
 void ElasticForce::assemble_stiffness(const Eigen::VectorXd& x, TangentMode mode, SparseMatrix& K) {
-  const Index nt = mesh_.num_tets();
-#pragma omp parallel for schedule(static)
-  for (Index e = 0; e < nt; ++e) {
-    const auto k = static_cast<std::size_t>(e);
-    const Lame lame = lame_from_young_poisson(young_[e], poisson_[e]);
-    if (model_ == ElasticModel::Linear) {
-      element_k_[k] = tet_linear_stiffness(rest_[k], lame);
-    } else if (mode == TangentMode::Corotated) {
-      element_k_[k] = tet_corotated_stiffness(rest_[k], rotation(e), lame);
-    } else {
-      element_k_[k] = tet_exact_stiffness(rest_[k], rest_nodes(e), current_nodes(e, x), rotation(e), lame);
-    }
-  }
-  pattern_.assemble(element_k_, K);
+  pattern_.assemble_elements(
+      [&](Index e) -> Mat12 {
+        const auto k = static_cast<std::size_t>(e);
+        const Lame lame = lame_from_young_poisson(young_[e], poisson_[e]);
+        if (model_ == ElasticModel::Linear) return tet_linear_stiffness(rest_[k], lame);
+        if (mode == TangentMode::Corotated) return tet_corotated_stiffness(rest_[k], rotation(e), lame);
+        return tet_exact_stiffness(rest_[k], rest_nodes(e), current_nodes(e, x), rotation(e), lame);
+      },
+      K);
 }
 
 void ElasticForce::add_region_force_per_unit_young(int region, const Eigen::VectorXd& x, Eigen::VectorXd& f) const {

@@ -76,7 +76,6 @@ class ElasticForce {
   Eigen::VectorXd poisson_;
   std::vector<TetRest> rest_;
   std::vector<Eigen::Quaterniond> rotation_;
-  std::vector<Mat12> element_k_;  // workspace of assemble_stiffness
   BlockPattern pattern_;
 };
 

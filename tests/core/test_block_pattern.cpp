@@ -1,0 +1,76 @@
+/// @file test_block_pattern.cpp
+/// BlockPattern's coloured element-by-element assembly against a plain sequential triplet sum.
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "core/block_pattern.hpp"
+#include "core/mesh_generation.hpp"
+
+namespace softinv {
+namespace {
+
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+
+// Each entry of M is a sum of at most #tets-around-a-node element entries in another order than the
+// reference's: a few eps relative to the largest entry (the random entries are in [−1, 1]).
+constexpr double kSumTol = 1e-13;
+
+TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
+  BoxParams p;
+  p.lx = 40.0;
+  p.ly = 12.0;
+  p.lz = 10.0;
+  const TetMesh mesh = generate_box(p, 2.5);
+  ASSERT_GT(mesh.num_tets(), 500);
+  const BlockPattern pattern(mesh.T, mesh.num_nodes());
+
+  // Colours: every tet in one, and no two tets of one colour share a node (the parallel adds' race freedom).
+  std::vector<int> colour_of(static_cast<std::size_t>(mesh.num_tets()), -1);
+  for (std::size_t c = 0; c < pattern.colours().size(); ++c) {
+    std::set<int> nodes;
+    for (int e : pattern.colours()[c]) {
+      EXPECT_EQ(colour_of[static_cast<std::size_t>(e)], -1) << "tet " << e << " in two colours";
+      colour_of[static_cast<std::size_t>(e)] = static_cast<int>(c);
+      for (int a = 0; a < 4; ++a) EXPECT_TRUE(nodes.insert(mesh.T(e, a)).second) << "colour " << c << ", tet " << e;
+    }
+  }
+  for (int c : colour_of) EXPECT_GE(c, 0);
+  EXPECT_GT(pattern.colours().size(), 1U);
+
+  std::vector<int> seen(static_cast<std::size_t>(mesh.num_tets()), 0);
+  SparseMatrix M = pattern.zero_matrix();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Mat12> Ke(static_cast<std::size_t>(mesh.num_tets()));
+  for (Mat12& K : Ke) K = Mat12::NullaryExpr([&] { return u(rng); });
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (Index e = 0; e < mesh.num_tets(); ++e)
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c)
+            triplets.emplace_back(3 * mesh.T(e, a) + r, 3 * mesh.T(e, b) + c, Ke[static_cast<std::size_t>(e)](3 * a + r, 3 * b + c));
+  SparseMatrix expected(M.rows(), M.cols());
+  expected.setFromTriplets(triplets.begin(), triplets.end());
+
+  pattern.assemble_elements(
+      [&](Index e) -> const Mat12& {
+#pragma omp atomic
+        ++seen[static_cast<std::size_t>(e)];
+        return Ke[static_cast<std::size_t>(e)];
+      },
+      M);
+  for (int s : seen) EXPECT_EQ(s, 1);  // each element matrix asked for once
+  EXPECT_LT((Eigen::MatrixXd(M) - Eigen::MatrixXd(expected)).lpNorm<Eigen::Infinity>(), kSumTol);
+
+  // Refilling overwrites: a second assembly of the same matrices gives the same values.
+  const SparseMatrix first = M;
+  pattern.assemble(Ke, M);
+  EXPECT_EQ((Eigen::MatrixXd(M) - Eigen::MatrixXd(first)).norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace softinv
