@@ -61,7 +61,8 @@ BlockPattern::BlockPattern(const Eigen::MatrixX4i& T, Index num_nodes) {
 void BlockPattern::colour_elements(const Eigen::MatrixX4i& T, Index num_nodes) {
   std::vector<std::vector<int>> tets_of_node(static_cast<std::size_t>(num_nodes));
   for (Index e = 0; e < T.rows(); ++e)
-    for (int a = 0; a < 4; ++a) tets_of_node[static_cast<std::size_t>(T(e, a))].push_back(static_cast<int>(e));
+    for (int a = 0; a < 4; ++a)
+      tets_of_node[static_cast<std::size_t>(T(e, a))].push_back(static_cast<int>(e));
   std::vector<int> colour(static_cast<std::size_t>(T.rows()), -1);
   std::vector<Index> taken_by;  // taken_by[c] == e: colour c is used by a neighbour of e
   for (Index e = 0; e < T.rows(); ++e) {

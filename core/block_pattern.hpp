@@ -24,7 +24,9 @@ class BlockPattern {
   /// @param[in]     Ke  (#T) element matrices, 12 × 12, node-major (3 rows per node)
   /// @param[in,out] M   values overwritten
   void assemble(const std::vector<Eigen::Matrix<double, 12, 12>>& Ke, SparseMatrix& M) const {
-    assemble_elements([&Ke](Index e) -> const Eigen::Matrix<double, 12, 12>& { return Ke[static_cast<std::size_t>(e)]; }, M);
+    assemble_elements(
+        [&Ke](Index e) -> const Eigen::Matrix<double, 12, 12>& { return Ke[static_cast<std::size_t>(e)]; },
+        M);
   }
 
   /// Fills `M`'s values with Σₑ element_matrix(e), each element matrix computed where it is added (no #T
@@ -63,8 +65,9 @@ class BlockPattern {
   SparseMatrix pattern_;
   std::vector<Index> diagonal_;
   Eigen::MatrixX4i T_;
-  std::vector<std::array<int, 16>> block_offset_;  // value index of block (a, b)'s column-0 entries, at 4b + a
-  std::vector<std::vector<int>> colours_;          // elements by colour: within one, no two share a node
+  std::vector<std::array<int, 16>>
+      block_offset_;                       // value index of block (a, b)'s column-0 entries, at 4b + a
+  std::vector<std::vector<int>> colours_;  // elements by colour: within one, no two share a node
 };
 
 }  // namespace softinv

@@ -34,7 +34,8 @@ TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
     for (int e : pattern.colours()[c]) {
       EXPECT_EQ(colour_of[static_cast<std::size_t>(e)], -1) << "tet " << e << " in two colours";
       colour_of[static_cast<std::size_t>(e)] = static_cast<int>(c);
-      for (int a = 0; a < 4; ++a) EXPECT_TRUE(nodes.insert(mesh.T(e, a)).second) << "colour " << c << ", tet " << e;
+      for (int a = 0; a < 4; ++a)
+        EXPECT_TRUE(nodes.insert(mesh.T(e, a)).second) << "colour " << c << ", tet " << e;
     }
   }
   for (int c : colour_of) EXPECT_GE(c, 0);
@@ -52,7 +53,8 @@ TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
       for (int b = 0; b < 4; ++b)
         for (int r = 0; r < 3; ++r)
           for (int c = 0; c < 3; ++c)
-            triplets.emplace_back(3 * mesh.T(e, a) + r, 3 * mesh.T(e, b) + c, Ke[static_cast<std::size_t>(e)](3 * a + r, 3 * b + c));
+            triplets.emplace_back(3 * mesh.T(e, a) + r, 3 * mesh.T(e, b) + c,
+                                  Ke[static_cast<std::size_t>(e)](3 * a + r, 3 * b + c));
   SparseMatrix expected(M.rows(), M.cols());
   expected.setFromTriplets(triplets.begin(), triplets.end());
 
