@@ -48,7 +48,8 @@ class BlockPattern {
     }
   }
 
-  /// The elements by colour (as many colours as the most tets around a node, or a few more).
+  /// The elements by colour: at least as many colours as the most tets around a node, at most one more than
+  /// the most tets sharing a node with one tet (greedy colouring).
   [[nodiscard]] const std::vector<std::vector<int>>& colours() const { return colours_; }
 
   /// Value index of the diagonal entry of DoF d.

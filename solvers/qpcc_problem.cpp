@@ -86,8 +86,7 @@ double scaled_weight(const Problem& p, double weight, const Eigen::MatrixXd& Q, 
 }  // namespace
 
 double effective_energy_weight(const Problem& p, const Eigen::MatrixXd& Q) {
-  return p.n_variables() == 0 ? p.energy_weight
-                              : scaled_weight(p, p.energy_weight, Q, p.n_effector_rows, p.n_actuators);
+  return scaled_weight(p, p.energy_weight, Q, p.n_effector_rows, p.n_actuators);  // no actuators: unscaled
 }
 
 double effective_contact_energy_weight(const Problem& p, const Eigen::MatrixXd& Q) {
