@@ -7,12 +7,15 @@
 /// reported as an error.
 ///
 /// Time per iteration (manual time) = factorisation + W; counters factor_ms, W_ms, correct_ms per phase.
+/// `cpu-cholmod-numeric` is the cpu backend with CHOLMOD's own numeric factorisation
+/// (CholmodNumeric::Cholmod) instead of its multifrontal one: the two side by side in one run.
 /// Run: bench_compliance --benchmark_format=json [--benchmark_filter=...]
 
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -24,6 +27,7 @@
 #include "core/mesh_io.hpp"
 #include "core/random_rows.hpp"
 #include "core/system_matrix.hpp"
+#include "cpu/cholmod_backend.hpp"
 
 namespace softinv {
 namespace {
@@ -109,10 +113,33 @@ const Eigen::MatrixXd& reference_W(const std::string& name, Index m) {
   return it->second;
 }
 
-/// make_backend, or nullptr after SkipWithError naming why the backend is not available here.
-std::unique_ptr<ComplianceBackend> try_make(benchmark::State& state, BackendKind kind, Index n) {
+/// A benchmarked backend: a make_backend kind, or the cpu backend with CHOLMOD's numeric factorisation.
+struct Variant {
+  std::string name;
+  std::function<std::unique_ptr<ComplianceBackend>(Index n)> make;
+  bool reference = false;  // cpu-ref: not checked against itself
+};
+
+std::vector<Variant> variants() {
+  std::vector<Variant> v;
+  for (BackendKind kind : {BackendKind::CpuRef, BackendKind::Cpu}) {
+    v.push_back({std::string(backend_kind_name(kind)), [kind](Index n) { return make_backend(kind, n); },
+                 kind == BackendKind::CpuRef});
+  }
+  v.push_back({"cpu-cholmod-numeric", [](Index) {
+                 cpu::CholmodOptions options;
+                 options.numeric = cpu::CholmodNumeric::Cholmod;
+                 return cpu::make_cholmod_backend(options);
+               }});
+  for (BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense})
+    v.push_back({std::string(backend_kind_name(kind)), [kind](Index n) { return make_backend(kind, n); }});
+  return v;
+}
+
+/// The variant's backend, or nullptr after SkipWithError naming why it is not available here.
+std::unique_ptr<ComplianceBackend> try_make(benchmark::State& state, const Variant& variant, Index n) {
   try {
-    return make_backend(kind, n);
+    return variant.make(n);
   } catch (const Error& e) {
     state.SkipWithError(e.what());
     return nullptr;
@@ -158,12 +185,12 @@ void step(ComplianceBackend& backend, const Body& b, const SparseRowMatrix& H, E
   totals.correct += 1e3 * seconds_since(t1);
 }
 
-void bm_body(benchmark::State& state, BackendKind kind, const std::string& name, Index m) {
+void bm_body(benchmark::State& state, const Variant& variant, const std::string& name, Index m) {
   const Body& b = body(name);
   const SparseRowMatrix& H = rows(name, m);
-  auto backend = try_make(state, kind, b.A.rows());
+  auto backend = try_make(state, variant, b.A.rows());
   if (!backend) return;
-  const Eigen::MatrixXd* W_ref = kind == BackendKind::CpuRef ? nullptr : &reference_W(name, m);
+  const Eigen::MatrixXd* W_ref = variant.reference ? nullptr : &reference_W(name, m);
   Eigen::MatrixXd W;
   Eigen::VectorXd dx;
   PhaseTotals totals, warm_up;
@@ -190,12 +217,12 @@ void bm_body(benchmark::State& state, BackendKind kind, const std::string& name,
 /// serial), else one after the other with all threads each. The time is the wall time of both; the phase
 /// counters sum the two bodies' times. OpenBLAS's own threads oversubscribe the cores when the bodies run in
 /// parallel: run that variant with OPENBLAS_NUM_THREADS=1.
-void bm_trunk_and_cup(benchmark::State& state, BackendKind kind, bool parallel_bodies) {
+void bm_trunk_and_cup(benchmark::State& state, const Variant& variant, bool parallel_bodies) {
   constexpr Index m = 100;
   const std::string names[2] = {"trunk", "cup"};
   std::unique_ptr<ComplianceBackend> backends[2];
   for (int i = 0; i < 2; ++i)
-    if (!(backends[i] = try_make(state, kind, body(names[i]).A.rows()))) return;
+    if (!(backends[i] = try_make(state, variant, body(names[i]).A.rows()))) return;
   const Eigen::MatrixXd W_ref = reference_W(names[0], m) + reference_W(names[1], m);
   for (int i = 0; i < 2; ++i) rows(names[i], m);  // build outside the parallel region
   Eigen::MatrixXd W, W_body[2];
@@ -211,7 +238,7 @@ void bm_trunk_and_cup(benchmark::State& state, BackendKind kind, bool parallel_b
     state.SkipWithError(e.what());
     return;
   }
-  if (kind != BackendKind::CpuRef && !check_against_reference(state, W_body[0] + W_body[1], W_ref)) return;
+  if (!variant.reference && !check_against_reference(state, W_body[0] + W_body[1], W_ref)) return;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
 #pragma omp parallel for num_threads(2) if (parallel_bodies)
@@ -241,20 +268,19 @@ void bm_trunk_and_cup(benchmark::State& state, BackendKind kind, bool parallel_b
 }
 
 void register_all() {
-  const BackendKind kinds[] = {BackendKind::CpuRef, BackendKind::Cpu, BackendKind::GpuSparse, BackendKind::GpuDense};
+  const std::vector<Variant> all = variants();
   for (bool parallel : {false, true})
-    for (BackendKind kind : kinds)
-      benchmark::RegisterBenchmark(("trunk_and_cup/" + std::string(backend_kind_name(kind)) +
-                                    (parallel ? "/parallel_bodies" : "/serial_bodies")).c_str(),
-                                   [kind, parallel](benchmark::State& s) { bm_trunk_and_cup(s, kind, parallel); })
+    for (const Variant& v : all)
+      benchmark::RegisterBenchmark(("trunk_and_cup/" + v.name + (parallel ? "/parallel_bodies" : "/serial_bodies")).c_str(),
+                                   [v, parallel](benchmark::State& s) { bm_trunk_and_cup(s, v, parallel); })
           ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.2);
   for (const char* name : {"trunk", "wheel", "bar", "box1", "box2", "box4", "box8", "box16"})
     for (Index m : {20, 100, 300})
-      for (BackendKind kind : kinds) {
-        const std::string label = "compliance/" + std::string(backend_kind_name(kind)) + "/" + name + "/m:" +
+      for (const Variant& v : all) {
+        const std::string label = "compliance/" + v.name + "/" + name + "/m:" +
                                   std::to_string(m);
-        benchmark::RegisterBenchmark(label.c_str(), [kind, n = std::string(name), m](benchmark::State& s) {
-          bm_body(s, kind, n, m);
+        benchmark::RegisterBenchmark(label.c_str(), [v, n = std::string(name), m](benchmark::State& s) {
+          bm_body(s, v, n, m);
         })->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.2);
       }
 }

@@ -14,6 +14,7 @@
 #include "core/blas_threads.hpp"
 #include "core/errors.hpp"
 #include "cpu/backend_checks.hpp"
+#include "cpu/multifrontal_factor.hpp"
 #include "cpu/permuted_lower_triangle.hpp"
 #include "cpu/serial_openmp_scope.hpp"
 #include "cpu/stopwatch.hpp"
@@ -121,6 +122,7 @@ class CholmodBackend final : public ComplianceBackend {
  public:
   explicit CholmodBackend(const CholmodOptions& options)
       : requested_threads_(options.num_threads),
+        numeric_(options.numeric),
         common_(options.ordering),
         workspace_(options.ordering) {}
   ~CholmodBackend() override { cholmod_free_factor(&L_, common_.get()); }
@@ -151,10 +153,12 @@ class CholmodBackend final : public ComplianceBackend {
   }
 
   int requested_threads_;
+  CholmodNumeric numeric_;
   Common common_;
   SolveWorkspace workspace_;  // of the single-vector solves
   SupernodalCompliance compliance_;
   PermutedLowerTriangle lower_;  // tril(P A Pᵀ), refilled every step
+  MultifrontalFactor multifrontal_;
   cholmod_factor* L_ = nullptr;
   Index n_ = 0;
   double factor_flops_ = 0.0;       // of the analysed factor (CHOLMOD's count)
@@ -180,6 +184,8 @@ void CholmodBackend::analyze(const SparseMatrix& A) {
   outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + n_ + 1);
   inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
   lower_.analyze(A, static_cast<const int*>(L_->Perm));
+  if (numeric_ == CholmodNumeric::Multifrontal)
+    multifrontal_.analyze(*L_, lower_.col_start(), lower_.row_index(), lower_.source());
   compliance_.analyze(*L_);
   timings_.analyze_ms = clock.ms();
 }
@@ -203,16 +209,18 @@ void CholmodBackend::factorize(const SparseMatrix& A) {
   factorized_ = false;
   check_pattern(A);
   check_finite(A, "cpu factorize");
-  lower_.gather(A);
-  double no_shift[2] = {0.0, 0.0};
-  {
+  if (numeric_ == CholmodNumeric::Multifrontal) {
+    multifrontal_.factorize(A.valuePtr(), *L_, *common_.get());
+  } else {
+    lower_.gather(A);
+    double no_shift[2] = {0.0, 0.0};
     const SerialOpenMpScope serial;  // CHOLMOD's own 4-thread regions (see serial_openmp_scope.hpp)
     const BlasThreadsScope blas(
         blas_threads_for(factor_flops_, omp_get_max_threads(), omp_in_parallel() != 0));
     cholmod_super_numeric(lower_.get(), nullptr, no_shift, L_, common_.get());
+    common_.check("cholmod_super_numeric");
   }
-  common_.check("cholmod_super_numeric");
-  if (common_.get()->status == CHOLMOD_NOT_POSDEF) {
+  if (static_cast<Index>(L_->minor) < n_) {
     const Index column = static_cast<const int*>(L_->Perm)[std::min<Index>(static_cast<Index>(L_->minor), n_ - 1)];
     throw NumericalError("cpu factorize: A is not positive definite (CHOLMOD stopped at column " +
                          std::to_string(column) + ")");

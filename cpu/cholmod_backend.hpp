@@ -1,6 +1,8 @@
 #pragma once
 /// @file cholmod_backend.hpp
-/// `cpu`: CHOLMOD supernodal Cholesky P A Pᵀ = L Lᵀ (symbolic analysis once per pattern); W = Zᵀ Z with
+/// `cpu`: supernodal Cholesky P A Pᵀ = L Lᵀ, CHOLMOD's symbolic analysis once per pattern and a multifrontal
+/// numeric factorisation on it every step (multifrontal_factor.hpp; CholmodNumeric::Cholmod keeps
+/// cholmod_super_numeric); W = Zᵀ Z with
 /// Z = L⁻¹ P Hᵀ computed by one blocked solve over all rows of H that visits only the elimination-tree reach
 /// of each block of rows, and the product restricted to the rows both blocks reach (supernodal_compliance.hpp);
 /// OpenMP across blocks of rows. Free motion and correction by cholmod_solve2 with kept workspaces.
@@ -18,12 +20,19 @@ enum class CholmodOrdering {
   Amd,    ///< approximate minimum degree: faster analysis
 };
 
+/// Numeric factorisation, on CHOLMOD's symbolic analysis either way.
+enum class CholmodNumeric {
+  Multifrontal,  ///< multifrontal_factor.hpp: the elimination tree's subtrees as OpenMP tasks
+  Cholmod,       ///< cholmod_super_numeric: one supernode after another (BLAS threads on large factors)
+};
+
 struct CholmodOptions {
   CholmodOrdering ordering = CholmodOrdering::Best;
   /// Threads for the blocked solve and product; 0 = all (omp_get_max_threads()) when n·m ≥ 2·10⁵, else one.
   /// Called inside a parallel region of several threads (bodies side by side), the blocks become tasks of
   /// that region's team instead.
   int num_threads = 0;
+  CholmodNumeric numeric = CholmodNumeric::Multifrontal;
 };
 
 /// Creates a `cpu` backend.

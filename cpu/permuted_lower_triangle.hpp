@@ -24,6 +24,11 @@ class PermutedLowerTriangle {
   /// Copies A's values into the matrix; A must have the analysed pattern (not checked here).
   void gather(const SparseMatrix& A);
 
+  /// The pattern: column starts (n + 1), row indices and each entry's index in A.valuePtr() (nnz each).
+  [[nodiscard]] const int* col_start() const { return p_.data(); }
+  [[nodiscard]] const int* row_index() const { return i_.data(); }
+  [[nodiscard]] const int* source() const { return source_.data(); }
+
   /// The matrix (stype −1, sorted, packed), a view of this object's arrays: valid while it lives.
   [[nodiscard]] cholmod_sparse* get() { return &view_; }
 

@@ -18,7 +18,7 @@ function(softinv_add_test_suite folder)
 endfunction()
 
 softinv_add_test_suite(core softinv::core softinv::cpu)
-softinv_add_test_suite(cpu softinv::cpu)
+softinv_add_test_suite(cpu softinv::cpu softinv::suitesparse)  # suitesparse: the multifrontal factor's test drives CHOLMOD directly
 softinv_add_test_suite(gpu softinv::cpu softinv::gpu)
 softinv_add_test_suite(solvers softinv::solvers)
 softinv_add_test_suite(robots softinv::robots)
