@@ -28,10 +28,17 @@ std::optional<double> finite_or_none(double v) { return std::isfinite(v) ? std::
 /// Runs f(b) for every body b < nb, the bodies in parallel (one OpenMP thread each; nested regions inside a
 /// backend then run serially) when there are several. Every body finishes; the first body's exception, in
 /// body order, is rethrown on the calling thread. Results stay per body, so they do not depend on the threads.
+/// One body runs on the calling thread outside any region: a parallel region inside an inactive one (`if`
+/// false) gets a nested team of its own threads, which then competed for the cores with the top-level team's
+/// still-spinning ones (the circular robot's factorisation in a team of two: 4.5 ms per step, 1.1 ms without).
 template <class F>
 void for_each_body(int nb, const F& f) {
+  if (nb == 1) {
+    f(0);
+    return;
+  }
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(nb));
-#pragma omp parallel for schedule(dynamic, 1) if (nb > 1)
+#pragma omp parallel for schedule(dynamic, 1)
   for (int b = 0; b < nb; ++b) {
     try {
       f(b);
