@@ -158,7 +158,8 @@ StepRecord Simulation::step() {
 
 void Simulation::assemble_phase(StepRecord& r) {
   const auto t0 = Clock::now();
-  for (auto& body : scene_.deformables) body->assemble(scene_.dt);
+  const int nd = static_cast<int>(scene_.deformables.size());
+  for_each_body(nd, [&](int b) { scene_.deformables[static_cast<std::size_t>(b)]->assemble(scene_.dt); });
   for (auto& point : scene_.rigid_points) point.assemble(scene_.dt);
   r.ms.assembly = ms_since(t0);
 }
