@@ -271,17 +271,21 @@ void register_all() {
   const std::vector<Variant> all = variants();
   for (bool parallel : {false, true})
     for (const Variant& v : all)
-      benchmark::RegisterBenchmark(("trunk_and_cup/" + v.name + (parallel ? "/parallel_bodies" : "/serial_bodies")).c_str(),
-                                   [v, parallel](benchmark::State& s) { bm_trunk_and_cup(s, v, parallel); })
-          ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.2);
+      benchmark::RegisterBenchmark(
+          ("trunk_and_cup/" + v.name + (parallel ? "/parallel_bodies" : "/serial_bodies")).c_str(),
+          [v, parallel](benchmark::State& s) { bm_trunk_and_cup(s, v, parallel); })
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(0.2);
   for (const char* name : {"trunk", "wheel", "bar", "box1", "box2", "box4", "box8", "box16"})
     for (Index m : {20, 100, 300})
       for (const Variant& v : all) {
-        const std::string label = "compliance/" + v.name + "/" + name + "/m:" +
-                                  std::to_string(m);
-        benchmark::RegisterBenchmark(label.c_str(), [v, n = std::string(name), m](benchmark::State& s) {
-          bm_body(s, v, n, m);
-        })->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.2);
+        const std::string label = "compliance/" + v.name + "/" + name + "/m:" + std::to_string(m);
+        benchmark::RegisterBenchmark(
+            label.c_str(), [v, n = std::string(name), m](benchmark::State& s) { bm_body(s, v, n, m); })
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond)
+            ->MinTime(0.2);
       }
 }
 

@@ -27,10 +27,11 @@ std::optional<double> finite_or_none(double v) { return std::isfinite(v) ? std::
 
 /// Runs f(b) for every body b < nb, the bodies in parallel (one OpenMP thread each; nested regions inside a
 /// backend then run serially) when there are several. Every body finishes; the first body's exception, in
-/// body order, is rethrown on the calling thread. Results stay per body, so they do not depend on the threads.
-/// One body runs on the calling thread outside any region: a parallel region inside an inactive one (`if`
-/// false) gets a nested team of its own threads, which then competed for the cores with the top-level team's
-/// still-spinning ones (the circular robot's factorisation in a team of two: 4.5 ms per step, 1.1 ms without).
+/// body order, is rethrown on the calling thread. Results stay per body, so they do not depend on the
+/// threads. One body runs on the calling thread outside any region: a parallel region inside an inactive one
+/// (`if` false) gets a nested team of its own threads, which then competed for the cores with the top-level
+/// team's still-spinning ones (the circular robot's factorisation in a team of two: 4.5 ms per step, 1.1 ms
+/// without).
 template <class F>
 void for_each_body(int nb, const F& f) {
   if (nb == 1) {

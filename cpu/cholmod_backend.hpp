@@ -4,8 +4,9 @@
 /// numeric factorisation on it every step (multifrontal_factor.hpp; CholmodNumeric::Cholmod keeps
 /// cholmod_super_numeric); W = Zᵀ Z with
 /// Z = L⁻¹ P Hᵀ computed by one blocked solve over all rows of H that visits only the elimination-tree reach
-/// of each block of rows, and the product restricted to the rows both blocks reach (supernodal_compliance.hpp);
-/// OpenMP across blocks of rows. Free motion and correction by cholmod_solve2 with kept workspaces.
+/// of each block of rows, and the product restricted to the rows both blocks reach
+/// (supernodal_compliance.hpp); OpenMP across blocks of rows. Free motion and correction by cholmod_solve2
+/// with kept workspaces.
 
 #include <memory>
 

@@ -1,8 +1,9 @@
 #pragma once
 /// @file dense_blas.hpp
-/// The dense kernels of the blocked compliance solve and of the multifrontal factorisation, on the BLAS (OpenBLAS, which picks AVX2 / AVX-512
-/// kernels for the machine at run time) instead of Eigen's, which are compiled for the baseline x86-64 (SSE2)
-/// of a portable build. Column-major, Fortran BLAS interface (the one CHOLMOD already links). Header-only.
+/// The dense kernels of the blocked compliance solve and of the multifrontal factorisation, on the BLAS
+/// (OpenBLAS, which picks AVX2 / AVX-512 kernels for the machine at run time) instead of Eigen's, which are
+/// compiled for the baseline x86-64 (SSE2) of a portable build. Column-major, Fortran BLAS interface (the one
+/// CHOLMOD already links). Header-only.
 
 #include "core/types.hpp"
 

@@ -29,8 +29,10 @@ double front_flops(double cols, double below) {
 void MultifrontalFactor::analyze(const cholmod_factor& L, const int* col_start, const int* row_index,
                                  const int* source) {
   if (L.is_super == 0 || L.itype != CHOLMOD_INT)
-    throw InvalidArgument(std::string("multifrontal analyze: expected CHOLMOD's supernodal symbolic factor with "
-                                      "int indices, got ") + (L.is_super == 0 ? "a simplicial one" : "long indices"));
+    throw InvalidArgument(
+        std::string("multifrontal analyze: expected CHOLMOD's supernodal symbolic factor with "
+                    "int indices, got ") +
+        (L.is_super == 0 ? "a simplicial one" : "long indices"));
   n_ = static_cast<Index>(L.n);
   const int ns = static_cast<int>(L.nsuper);
   const int* super = static_cast<const int*>(L.super);
@@ -51,8 +53,8 @@ void MultifrontalFactor::analyze(const cholmod_factor& L, const int* col_start, 
   for (int s = 0; s < ns; ++s) {
     Front& f = fronts_[static_cast<std::size_t>(s)];
     if (f.rows < f.cols || f.cols <= 0)
-      throw NumericalError("multifrontal analyze: supernode " + std::to_string(s) + " has " + std::to_string(f.rows) +
-                           " rows for " + std::to_string(f.cols) + " columns");
+      throw NumericalError("multifrontal analyze: supernode " + std::to_string(s) + " has " +
+                           std::to_string(f.rows) + " rows for " + std::to_string(f.cols) + " columns");
     if (f.rows > f.cols) f.parent = col_front[static_cast<std::size_t>(Ls[pi[s] + f.cols])];
     if (f.rows > f.cols && f.parent <= s)
       throw NumericalError("multifrontal analyze: supernode " + std::to_string(s) + " updates supernode " +
@@ -74,10 +76,13 @@ void MultifrontalFactor::build_tree() {
   roots_.clear();
   for (int s = 0; s < ns; ++s) {
     const int p = fronts_[static_cast<std::size_t>(s)].parent;
-    if (p < 0) roots_.push_back(s);
-    else ++child_start_[static_cast<std::size_t>(p) + 1];
+    if (p < 0)
+      roots_.push_back(s);
+    else
+      ++child_start_[static_cast<std::size_t>(p) + 1];
   }
-  for (int s = 0; s < ns; ++s) child_start_[static_cast<std::size_t>(s) + 1] += child_start_[static_cast<std::size_t>(s)];
+  for (int s = 0; s < ns; ++s)
+    child_start_[static_cast<std::size_t>(s) + 1] += child_start_[static_cast<std::size_t>(s)];
   children_.assign(static_cast<std::size_t>(child_start_.back()), 0);
   std::vector<int> next(child_start_.begin(), child_start_.end() - 1);
   for (int s = 0; s < ns; ++s) {
@@ -129,7 +134,8 @@ void MultifrontalFactor::build_maps(const cholmod_factor& L, const int* col_star
   for (int s = 0; s < ns; ++s) {
     const Front& f = fronts_[static_cast<std::size_t>(s)];
     for (int k = 0; k < f.rows; ++k) local[static_cast<std::size_t>(Ls[pi[s] + k])] = k;
-    for (int k = child_start_[static_cast<std::size_t>(s)]; k < child_start_[static_cast<std::size_t>(s) + 1]; ++k) {
+    for (int k = child_start_[static_cast<std::size_t>(s)]; k < child_start_[static_cast<std::size_t>(s) + 1];
+         ++k) {
       const int c = children_[static_cast<std::size_t>(k)];
       const Front& fc = fronts_[static_cast<std::size_t>(c)];
       for (int r = fc.cols; r < fc.rows; ++r) {
@@ -186,7 +192,8 @@ void MultifrontalFactor::factor_forest(bool spawn) {
 void MultifrontalFactor::factor_subtree(int s, bool spawn) {
   try {
     bool spawned = false;
-    for (int k = child_start_[static_cast<std::size_t>(s)]; k < child_start_[static_cast<std::size_t>(s) + 1]; ++k) {
+    for (int k = child_start_[static_cast<std::size_t>(s)]; k < child_start_[static_cast<std::size_t>(s) + 1];
+         ++k) {
       const int c = children_[static_cast<std::size_t>(k)];
       if (spawn && fronts_[static_cast<std::size_t>(c)].subtree_flops >= kTaskFlops) {
         spawned = true;
@@ -217,9 +224,11 @@ void MultifrontalFactor::factor_front(int s) {
   double* F = x_ + f.x_offset;  // the front's first cols columns: L's block, rows × cols
   std::fill_n(F, static_cast<Index>(f.rows) * f.cols, 0.0);
   U.assign(static_cast<std::size_t>(below * below), 0.0);  // the rest: the update matrix, below × below
-  for (int e = entry_start_[static_cast<std::size_t>(s)]; e < entry_start_[static_cast<std::size_t>(s) + 1]; ++e)
+  for (int e = entry_start_[static_cast<std::size_t>(s)]; e < entry_start_[static_cast<std::size_t>(s) + 1];
+       ++e)
     F[entry_offset_[static_cast<std::size_t>(e)]] = values_[entry_source_[static_cast<std::size_t>(e)]];
-  for (int k = child_start_[static_cast<std::size_t>(s)]; k < child_start_[static_cast<std::size_t>(s) + 1]; ++k) {
+  for (int k = child_start_[static_cast<std::size_t>(s)]; k < child_start_[static_cast<std::size_t>(s) + 1];
+       ++k) {
     const int c = children_[static_cast<std::size_t>(k)];
     extend_add(c, s, F, U.data());
     std::vector<double>().swap(updates_[static_cast<std::size_t>(c)]);
@@ -227,7 +236,8 @@ void MultifrontalFactor::factor_front(int s) {
   if (failed_column_.load(std::memory_order_relaxed) < n_) return;  // A is not positive definite: stop
   const int info = blas::cholesky_lower(f.cols, F, f.rows);
   if (info != 0) {
-    if (info < 0) throw NumericalError("multifrontal factorize: dpotrf rejected argument " + std::to_string(-info));
+    if (info < 0)
+      throw NumericalError("multifrontal factorize: dpotrf rejected argument " + std::to_string(-info));
     const int column = f.first_col + info - 1;
     int seen = failed_column_.load();
     while (column < seen && !failed_column_.compare_exchange_weak(seen, column)) {

@@ -68,10 +68,10 @@ class MultifrontalFactor {
   std::vector<int> map_start_, map_;         // each child's update rows as rows of its parent's front
   std::vector<int> postorder_, subtree_begin_, position_;  // supernodes in postorder; each subtree's range
   std::vector<int> roots_;
-  std::vector<int> entry_start_;             // entries of tril(P A Pᵀ) of each supernode's columns
-  std::vector<Index> entry_offset_;          // offset in its front's block of each entry
-  std::vector<int> entry_source_;            // index in A.valuePtr() of each entry
-  std::vector<std::vector<double>> updates_; // each front's update matrix, until its parent is assembled
+  std::vector<int> entry_start_;              // entries of tril(P A Pᵀ) of each supernode's columns
+  std::vector<Index> entry_offset_;           // offset in its front's block of each entry
+  std::vector<int> entry_source_;             // index in A.valuePtr() of each entry
+  std::vector<std::vector<double>> updates_;  // each front's update matrix, until its parent is assembled
   double total_flops_ = 0.0;
   Index n_ = 0;
 

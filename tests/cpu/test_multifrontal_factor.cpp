@@ -134,7 +134,8 @@ TEST(MultifrontalFactor, IsEquivalentToCholmodNumeric) {
     symbolic.analyze(mf);
     EXPECT_GT(mf.flops(), 0.0);
     for (int repeat = 0; repeat < 2; ++repeat) {  // the second call reuses L.x and the tree
-      EXPECT_EQ(mf.factorize(body.A.valuePtr(), *multifrontal, symbolic.common()), body.A.rows()) << body.name;
+      EXPECT_EQ(mf.factorize(body.A.valuePtr(), *multifrontal, symbolic.common()), body.A.rows())
+          << body.name;
       EXPECT_EQ(multifrontal->minor, static_cast<size_t>(body.A.rows()));
       EXPECT_LT(max_relative_difference(lower_entries(*multifrontal), lower_entries(*reference)), kFactorTol)
           << body.name << " (" << body.A.rows() << " DoFs, " << reference->nsuper << " supernodes)";
