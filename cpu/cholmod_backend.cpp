@@ -14,6 +14,7 @@
 #include "core/blas_threads.hpp"
 #include "core/errors.hpp"
 #include "cpu/backend_checks.hpp"
+#include "cpu/cholmod_view.hpp"
 #include "cpu/multifrontal_factor.hpp"
 #include "cpu/permuted_lower_triangle.hpp"
 #include "cpu/serial_openmp_scope.hpp"
@@ -86,23 +87,6 @@ cholmod_dense dense_view(double* data, Index rows, Index cols, Index ld) {
   return d;
 }
 
-/// A view of A's lower triangle as a symmetric cholmod_sparse (no copy; the upper triangle is ignored).
-cholmod_sparse sparse_view(const SparseMatrix& A) {
-  cholmod_sparse s{};
-  s.nrow = s.ncol = static_cast<size_t>(A.rows());
-  s.nzmax = static_cast<size_t>(A.nonZeros());
-  s.p = const_cast<int*>(A.outerIndexPtr());
-  s.i = const_cast<int*>(A.innerIndexPtr());
-  s.x = const_cast<double*>(A.valuePtr());
-  s.stype = -1;
-  s.itype = CHOLMOD_INT;
-  s.xtype = CHOLMOD_REAL;
-  s.dtype = CHOLMOD_DOUBLE;
-  s.sorted = 1;
-  s.packed = 1;
-  return s;
-}
-
 /// Per-thread state of the blocked solve: its own cholmod_common and reusable workspaces.
 struct SolveWorkspace {
   explicit SolveWorkspace(CholmodOrdering ordering) : common(ordering) {}
@@ -172,7 +156,7 @@ void CholmodBackend::analyze(const SparseMatrix& A) {
   if (!A.isCompressed()) throw InvalidArgument("cpu analyze: expected a compressed A, got an uncompressed one");
   cholmod_free_factor(&L_, common_.get());
   factorized_ = false;
-  cholmod_sparse view = sparse_view(A);
+  cholmod_sparse view = symmetric_lower_view(A);
   {
     const SerialOpenMpScope serial;
     L_ = cholmod_analyze(&view, common_.get());

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "cpu/cholmod_view.hpp"
+
 namespace softinv::cpu {
 
 void PermutedLowerTriangle::analyze(const SparseMatrix& A, const int* perm) {
@@ -39,18 +41,7 @@ void PermutedLowerTriangle::analyze(const SparseMatrix& A, const int* perm) {
     source_[k] = entries[static_cast<std::size_t>(order[k])];
   }
   x_.assign(order.size(), 0.0);
-  view_ = cholmod_sparse{};
-  view_.nrow = view_.ncol = static_cast<std::size_t>(n);
-  view_.nzmax = x_.size();
-  view_.p = p_.data();
-  view_.i = i_.data();
-  view_.x = x_.data();
-  view_.stype = -1;
-  view_.itype = CHOLMOD_INT;
-  view_.xtype = CHOLMOD_REAL;
-  view_.dtype = CHOLMOD_DOUBLE;
-  view_.sorted = 1;
-  view_.packed = 1;
+  view_ = symmetric_lower_view(n, x_.size(), p_.data(), i_.data(), x_.data());
 }
 
 void PermutedLowerTriangle::gather(const SparseMatrix& A) {

@@ -14,6 +14,7 @@
 #include <cholmod.h>
 
 #include "core/errors.hpp"
+#include "cpu/cholmod_view.hpp"
 #include "cpu/multifrontal_factor.hpp"
 #include "cpu/permuted_lower_triangle.hpp"
 #include "tests/cpu/cpu_test_support.hpp"
@@ -43,17 +44,7 @@ class Symbolic {
     c_.nrelax[0] = 16;
     c_.nrelax[1] = 64;
     c_.nrelax[2] = 128;
-    view_.nrow = view_.ncol = static_cast<size_t>(A.rows());
-    view_.nzmax = static_cast<size_t>(A.nonZeros());
-    view_.p = const_cast<int*>(A.outerIndexPtr());
-    view_.i = const_cast<int*>(A.innerIndexPtr());
-    view_.x = const_cast<double*>(A.valuePtr());
-    view_.stype = -1;
-    view_.itype = CHOLMOD_INT;
-    view_.xtype = CHOLMOD_REAL;
-    view_.dtype = CHOLMOD_DOUBLE;
-    view_.sorted = 1;
-    view_.packed = 1;
+    view_ = cpu::symmetric_lower_view(A);
     L_ = cholmod_analyze(&view_, &c_);
     lower_.analyze(A, static_cast<const int*>(L_->Perm));
     lower_.gather(A);
