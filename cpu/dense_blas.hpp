@@ -7,6 +7,8 @@
 
 #include "core/types.hpp"
 
+// The Fortran BLAS / LAPACK names are theirs, not ours.
+// NOLINTBEGIN(readability-identifier-naming)
 extern "C" {
 void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
             const int* n, const double* alpha, const double* a, const int* lda, double* b, const int* ldb);
@@ -17,6 +19,7 @@ void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, con
             const double* a, const int* lda, const double* beta, double* c, const int* ldc);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);  // LAPACK (in OpenBLAS)
 }
+// NOLINTEND(readability-identifier-naming)
 
 namespace softinv::cpu::blas {
 
