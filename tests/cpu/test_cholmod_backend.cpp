@@ -41,6 +41,30 @@ TEST(CholmodBackend, MatchesReferenceOnBoxesWithMixedRows) {
   }
 }
 
+// Both numeric factorisations on CHOLMOD's analysis: the multifrontal default and cholmod_super_numeric
+// (CholmodNumeric::Cholmod, kept for comparison: bench_compliance's cpu-cholmod-numeric). Each must match
+// cpu-ref, and each must name the column where A stops being positive definite.
+TEST(CholmodBackend, BothNumericFactorisationsMatchReference) {
+  const auto body = box_body(50, 12, 10, 2.5);
+  const SparseRowMatrix H = random_rows(body.mesh, 40, 13, body.fixed);
+  auto ref = cpu::make_reference_backend();
+  const auto expected = run_backend(*ref, body.A, H);
+  for (cpu::CholmodNumeric numeric : {cpu::CholmodNumeric::Multifrontal, cpu::CholmodNumeric::Cholmod}) {
+    cpu::CholmodOptions options;
+    options.numeric = numeric;
+    auto cpu = cpu::make_cholmod_backend(options);
+    const auto got = run_backend(*cpu, body.A, H);
+    const char* name = numeric == cpu::CholmodNumeric::Cholmod ? "cholmod numeric" : "multifrontal";
+    EXPECT_LT(relative_error(got.W, expected.W), kEquivalenceTol) << name;
+    EXPECT_LT(relative_error(got.free_motion, expected.free_motion), kEquivalenceTol) << name;
+    EXPECT_LT(relative_error(got.correction, expected.correction), kEquivalenceTol) << name;
+    const SparseMatrix negative_A = -body.A;
+    EXPECT_THROW(cpu->factorize(negative_A), NumericalError) << name;
+    Eigen::MatrixXd W;
+    EXPECT_THROW(cpu->compliance(H, W), InvalidArgument) << name << ": no factor after a failed one";
+  }
+}
+
 TEST(CholmodBackend, MatchesReferenceForEachRowType) {
   const auto body = box_body(40, 10, 10, 2.5);
   for (RandomRowType type : kAllRandomRowTypes) {
