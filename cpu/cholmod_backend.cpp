@@ -206,7 +206,7 @@ void CholmodBackend::factorize(const SparseMatrix& A) {
   }
   if (static_cast<Index>(L_->minor) < n_) {
     const Index column = static_cast<const int*>(L_->Perm)[std::min<Index>(static_cast<Index>(L_->minor), n_ - 1)];
-    throw NumericalError("cpu factorize: A is not positive definite (CHOLMOD stopped at column " +
+    throw NumericalError("cpu factorize: A is not positive definite (the factorisation stopped at column " +
                          std::to_string(column) + ")");
   }
   factorized_ = true;
