@@ -14,6 +14,7 @@
 #include "core/blas_threads.hpp"
 #include "core/errors.hpp"
 #include "cpu/backend_checks.hpp"
+#include "cpu/cholmod_settings.hpp"
 #include "cpu/cholmod_view.hpp"
 #include "cpu/multifrontal_factor.hpp"
 #include "cpu/permuted_lower_triangle.hpp"
@@ -34,29 +35,7 @@ class Common {
  public:
   explicit Common(CholmodOrdering ordering) {
     cholmod_start(&c_);
-    c_.print = 0;  // errors become exceptions, not stderr lines
-    c_.supernodal = CHOLMOD_SUPERNODAL;
-    if (ordering == CholmodOrdering::Best) {  // both, keeping the one with the smaller factor
-      c_.nmethods = 2;
-      c_.method[0].ordering = CHOLMOD_AMD;
-      c_.method[1].ordering = CHOLMOD_METIS;
-    } else {
-      c_.nmethods = 1;
-      c_.method[0].ordering = ordering == CholmodOrdering::Metis ? CHOLMOD_METIS : CHOLMOD_AMD;
-    }
-    c_.postorder = 1;
-    // Relaxed supernodal amalgamation, coarser than CHOLMOD's default (nrelax 4/16/48, zrelax 0.8/0.1/0.05):
-    // a soft robot's supernodes are small, and CHOLMOD's time there goes to per-supernode overhead (BLAS
-    // calls of a few columns, OpenMP region entries, scatter) rather than to flops. Factor + W, medians,
-    // interleaved runs (2-core AMD EPYC): trunk 2.49 -> 1.98 ms, wheel 3.73 -> 3.03 ms, the trunk and cup
-    // side by side 11.2-11.5 -> 9.3-9.4 ms; 4x box 29.0 -> 27.6 ms, 16x box 219 -> 219 ms (its supernodes
-    // are large already; the correction's solve is 1-3 ms slower there).
-    c_.nrelax[0] = 16;
-    c_.nrelax[1] = 64;
-    c_.nrelax[2] = 128;
-    c_.zrelax[0] = 0.8;
-    c_.zrelax[1] = 0.2;
-    c_.zrelax[2] = 0.1;
+    configure_cpu_common(c_, ordering);
   }
   ~Common() { cholmod_finish(&c_); }
   Common(const Common&) = delete;

@@ -14,6 +14,7 @@
 #include <cholmod.h>
 
 #include "core/errors.hpp"
+#include "cpu/cholmod_settings.hpp"
 #include "cpu/cholmod_view.hpp"
 #include "cpu/multifrontal_factor.hpp"
 #include "cpu/permuted_lower_triangle.hpp"
@@ -31,19 +32,13 @@ constexpr double kEps = 2.220446049250313e-16;
 // gives errors of O(1).
 constexpr double kFactorTol = 1e6 * kEps;
 
-/// A CHOLMOD session with the cpu backend's supernodal settings, and A's symbolic factor and lower triangle.
+/// A CHOLMOD session with the cpu backend's settings (METIS), and A's symbolic factor and lower triangle.
 class Symbolic {
  public:
   explicit Symbolic(const SparseMatrix& A, int supernodal = CHOLMOD_SUPERNODAL) {
     cholmod_start(&c_);
-    c_.print = 0;
+    cpu::configure_cpu_common(c_, cpu::CholmodOrdering::Metis);  // the backend's supernodes
     c_.supernodal = supernodal;
-    c_.nmethods = 1;
-    c_.method[0].ordering = CHOLMOD_METIS;
-    c_.postorder = 1;
-    c_.nrelax[0] = 16;
-    c_.nrelax[1] = 64;
-    c_.nrelax[2] = 128;
     view_ = cpu::symmetric_lower_view(A);
     L_ = cholmod_analyze(&view_, &c_);
     lower_.analyze(A, static_cast<const int*>(L_->Perm));
