@@ -40,15 +40,27 @@ void run_paper_command(const PaperOptions& o) {
   const std::string machine = "Machine: " + tables["machine"]["cpu"].get<std::string>() + ", " +
                               std::to_string(tables["machine"]["threads"].get<unsigned>()) + " threads; GPU: " +
                               tables["machine"]["gpu"].get<std::string>() + "\n";
-  std::printf("\nTable II (ours beside the paper's)\n\n%s\nTable I, trunk and cup\n\n%s\n%s", t2.c_str(), t1.c_str(),
-              machine.c_str());
+  std::string failures;
+  for (const auto& f : tables["failures"]) {
+    failures += "- " + f["robot"].get<std::string>() + " on " + f["backend"].get<std::string>() + ": " +
+                f["error"].get<std::string>() + "\n";
+  }
+  if (!failures.empty())
+    failures = "\nRuns that stopped with an error (left out of the tables):\n" + failures;
+  std::printf("\nTable II (ours beside the paper's)\n\n%s%s\nTable I, trunk and cup\n\n%s\n%s", t2.c_str(),
+              failures.c_str(), t1.c_str(), machine.c_str());
   const std::filesystem::path dir(o.out);
-  write_text(dir / "table2.md", t2 + "\n" + machine);
+  write_text(dir / "table2.md", t2 + failures + "\n" + machine);
   write_text(dir / "table1.md", t1 + "\n" + machine);
   write_text(dir / "table2.json", tables["table2"].dump(2) + "\n");
   write_text(dir / "table1.json", tables["table1"].dump(2) + "\n");
   write_text(dir / "machine.json", tables["machine"].dump(2) + "\n");
+  write_text(dir / "failures.json", tables["failures"].dump(2) + "\n");
   std::printf("wrote %s/table2.md, table2.json, table1.md, table1.json and one folder per run\n", o.out.c_str());
+  if (!tables["failures"].empty()) {
+    throw Error("paper: " + std::to_string(tables["failures"].size()) +
+                " run(s) stopped with an error (listed above)");
+  }
 }
 
 }  // namespace

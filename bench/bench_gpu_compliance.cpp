@@ -18,6 +18,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <exception>
 #include <map>
 #include <memory>
 #include <string>
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "core/compliance_backend.hpp"
+#include "core/errors.hpp"
 #include "core/gpu_backends.hpp"
 #include "tests/gpu/gpu_test_support.hpp"  // the bodies of the GPU tests (structured boxes, shared meshes)
 
@@ -80,7 +82,21 @@ const Scene& scene(const std::string& name) {
   return it->second;
 }
 
+void bench_step_checked(benchmark::State& state, const std::string& scene_name, BackendKind kind,
+                        bool threads);
+
+/// One benchmark; a backend's error (CUDA, cuDSS, ...) ends this benchmark with its message, not the program,
+/// so that the other backends still run.
 void bench_step(benchmark::State& state, const std::string& scene_name, BackendKind kind, bool threads) {
+  try {
+    bench_step_checked(state, scene_name, kind, threads);
+  } catch (const softinv::Error& e) {
+    state.SkipWithError(e.what());
+  }
+}
+
+void bench_step_checked(benchmark::State& state, const std::string& scene_name, BackendKind kind,
+                        bool threads) {
   std::string why;
   const bool gpu = kind != BackendKind::CpuRef && kind != BackendKind::Cpu;
   if (gpu && !softinv::gpu::device_available(&why)) {
@@ -111,8 +127,20 @@ void bench_step(benchmark::State& state, const std::string& scene_name, BackendK
   for (auto _ : state) {
     if (threads) {
       std::vector<std::thread> workers;
-      for (std::size_t b = 0; b < backends.size(); ++b) workers.emplace_back(step, b);
+      std::vector<std::exception_ptr> errors(backends.size());
+      for (std::size_t b = 0; b < backends.size(); ++b) {
+        workers.emplace_back([&, b] {
+          try {
+            step(b);
+          } catch (...) {
+            errors[b] =
+                std::current_exception();  // rethrown on this thread: a worker's throw would terminate
+          }
+        });
+      }
       for (auto& w : workers) w.join();
+      for (const auto& e : errors)
+        if (e) std::rethrow_exception(e);
     } else {
       for (std::size_t b = 0; b < backends.size(); ++b) step(b);
     }

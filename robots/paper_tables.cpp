@@ -6,6 +6,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/errors.hpp"
 #include "core/gpu_backends.hpp"
 #include "robots/robot_runner.hpp"
 
@@ -101,6 +102,7 @@ nlohmann::json run_paper(const PaperRunOptions& options) {
   out["machine"] = {{"cpu", cpu_model()},
                     {"threads", std::thread::hardware_concurrency()},
                     {"gpu", gpu::device_description()}};
+  out["failures"] = nlohmann::json::array();
   for (const auto& paper : paper_table2()) {
     for (BackendKind backend : backends) {
       auto robot = make_robot(paper.robot, options_for(paper.robot, options.meshes_dir));
@@ -111,7 +113,16 @@ nlohmann::json run_paper(const PaperRunOptions& options) {
       if (!options.out_dir.empty()) {
         run.out_dir = (fs::path(options.out_dir) / (robot->name() + "-" + std::string(backend_kind_name(backend)))).string();
       }
-      const nlohmann::json s = run_robot(*robot, run);
+      nlohmann::json s;
+      try {
+        s = run_robot(*robot, run);
+      } catch (const Error& e) {
+        const std::string name(backend_kind_name(backend));
+        std::fprintf(stderr, "paper: %-10s %-10s stopped: %s\n", robot->name().c_str(), name.c_str(),
+                     e.what());
+        out["failures"].push_back({{"robot", paper.label}, {"backend", name}, {"error", e.what()}});
+        continue;
+      }
       if (options.progress) {
         std::fprintf(stderr, "paper: %-10s %-10s %4d steps, W %.3f ms, QP %.3f ms, step %.3f ms\n", robot->name().c_str(),
                      s["backend"].get<std::string>().c_str(), s["steps"].get<int>(), s["phase_ms"]["compliance"].get<double>(),

@@ -33,7 +33,9 @@ struct PaperRunOptions {
   bool progress = true;               ///< one line per run on stderr
 };
 
-/// Runs the four robots on every backend and returns {"table2": [...], "table1": [...], "machine": ...}.
+/// Runs the four robots on every backend and returns {"table2": [...], "table1": [...], "machine": ...,
+/// "failures": [...]}. A run that throws (a CUDA, cuDSS or cuSOLVER error, a mesh the backend refuses) does
+/// not stop the others: it is left out of the tables and listed in "failures" as {robot, backend, error}.
 nlohmann::json run_paper(const PaperRunOptions& options);
 
 /// Markdown of Table II (ours beside the paper's, ratios) and Table I.
