@@ -41,6 +41,16 @@
 /// opening, the trunk sags under it (tip 26 mm down in the first 6 steps) faster than the cables (≤ 1 mm a
 /// step) take the load. Tried and left out: pitching the cup onto two supports (the trunk's upper hull)
 /// dropped it too, and made the generated trunk's Table I worse (com 0.93 mm against 0.55).
+/// Why (2026-12-21): the shared trunk is far softer in bending than the generated one. Its static
+/// equilibrium under its own weight (solve_static, cables slack) has its lowest node at y = −154 mm, the tip
+/// hanging down, against −35 mm for the generated trunk. From the straight rest shape both bodies fall at g
+/// together for the first 7 steps, so the cup's only alarm contact opens in the free motion (δn = +0.47 mm
+/// at step 1: the minimum normal force is infeasible) and no contact closes until the cup has fallen 25 mm.
+/// Also tried and left out: gravity ramped from 0 over 20 or 40 steps (the cables do not lift the trunk
+/// while no contact couples them to the cup's targets), a tip effector on the trunk (weights 1 and 0.3: com
+/// error 18 and 7 mm, dropped), and starting from that static equilibrium (the cup is held, com 1.80 mm,
+/// but threaded on a trunk that hangs down through it; on the generated trunk it jolts the cup 6 mm
+/// sideways in the first steps).
 
 #include <vector>
 
