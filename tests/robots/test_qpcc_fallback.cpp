@@ -124,7 +124,11 @@ TEST(QpccFallback, UnreachableMinimumNormalForceStillLeavesTheContactsSolved) {
   Scene& s = robot->scene();
   s.control.min_total_normal_force = 1.0e6;  // mN
   const qpcc::PivotingSolver solver;
-  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
+  // No wall-time budget: the outcome must not depend on the machine's speed (under ASan + UBSan on a 2-core
+  // 2.0 GHz Xeon the infeasibility proof took over the default 3 s and ended in Status::time_limit).
+  qpcc::Settings settings;
+  settings.max_time_ms = 0.0;
+  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver, settings);
   for (int k = 1; k <= 3; ++k) {
     robot->update_targets(k, k * s.dt);
     const StepRecord r = sim.step();
