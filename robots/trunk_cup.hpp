@@ -16,10 +16,10 @@
 /// Control: 4 controlled points on the cup (nodes nearest to the bottom's outer centre and to three points
 /// of its rim); the trunk's 8 published cables; Σ λn ≥ min_total_normal_force keeps the grasp.
 ///
-/// Contacts: the cup's surface nodes against the trunk's surface triangles. At size ≤ 1 every surface node is a
-/// candidate; on a refined cup (size > 1) a 3 mm Poisson-disk sample of them (RobotOptions::contact_spacing,
-/// core/point_subsampling.hpp), the paper's contact resolution, so that the contact variables stay near the
-/// paper's while the DoFs grow (--contact-spacing 0 keeps every node).
+/// Contacts: the cup's surface nodes against the trunk's surface triangles. At size ≤ 1 every surface node is
+/// a candidate; on a refined cup (size > 1) a 3 mm Poisson-disk sample of them
+/// (RobotOptions::contact_spacing, core/point_subsampling.hpp), the paper's contact resolution, so that the
+/// contact variables stay near the paper's while the DoFs grow (--contact-spacing 0 keeps every node).
 ///
 /// Target trajectory (Table I's "target"). Settle phase (settle_steps): the targets are the cup's rest
 /// positions, which the loaded trunk cannot hold (the cables only shorten the trunk: lifting the cup against
