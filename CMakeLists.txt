@@ -10,6 +10,14 @@ set(CUDSS_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/third_party/cudss" CACHE PATH "cuDSS
 option(SOFTINV_BUILD_TESTS "Build the GoogleTest suites in tests/" ON)
 option(SOFTINV_BUILD_BENCH "Build the Google Benchmark suites in bench/ (not part of the default build)" OFF)
 option(SOFTINV_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+# Unity build: each target compiles its sources in batches of 8 per translation unit, which parse the heavy
+# headers (Eigen, CLI11, nlohmann-json, GoogleTest) and instantiate their templates once per batch instead of
+# once per file. A clean Release build (CUDA, tests) took 6.6 min instead of about 13.6 on 2 cores
+# (2026-12-21), and scripts/test.sh, hence CI, builds twice. So the names at file scope of a target's sources
+# (in anonymous namespaces too) must differ from file to file; test files keep theirs in a namespace named
+# after the file. Configure with OFF for per-file tools (clang-tidy reads compile_commands.json), for
+# incremental work, and to check that each file includes what it uses.
+option(SOFTINV_UNITY_BUILD "Compile each target's sources in batches (CMake unity build)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Release, Debug, RelWithDebInfo, Sanitize)" FORCE)
@@ -19,6 +27,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(SOFTINV_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 # Sanitize: ASan + UBSan, exercised by CI on the tests. GCC 12's -Wmaybe-uninitialized gives false positives
 # inside libstdc++ (std::function in <regex>, reached through gtest) under the sanitizers' instrumentation, so it

@@ -194,4 +194,19 @@ Eigen::VectorXd lumped_node_volumes(const TetMesh& mesh) {
   return volume;
 }
 
+Vec3 surface_triangle_normal(const TetMesh& mesh, Index f) {
+  const Vec3 a = mesh.V.row(mesh.surface(f, 0)).transpose();
+  const Vec3 b = mesh.V.row(mesh.surface(f, 1)).transpose();
+  const Vec3 c = mesh.V.row(mesh.surface(f, 2)).transpose();
+  return (b - a).cross(c - a).normalized();
+}
+
+Index nearest_node(const Eigen::MatrixX3d& V, const Vec3& p) {
+  Index best = 0;
+  (V.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
+  return best;
+}
+
+Vec3 mean_position(const Eigen::VectorXd& x) { return x.reshaped(3, x.size() / 3).rowwise().mean(); }
+
 }  // namespace softinv

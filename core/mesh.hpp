@@ -71,4 +71,14 @@ double tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 /// density it gives the lumped node masses. @return (#V)
 Eigen::VectorXd lumped_node_volumes(const TetMesh& mesh);
 
+/// Outward unit normal of the rest-shape surface triangle mesh.surface.row(f) (zero-area: NaN).
+Vec3 surface_triangle_normal(const TetMesh& mesh, Index f);
+
+/// Index of the node of V nearest to p (the first of equals). @param[in] V  (#V × 3), #V ≥ 1, mm
+Index nearest_node(const Eigen::MatrixX3d& V, const Vec3& p);
+
+/// Mean of the points of a flattened position vector.
+/// @param[in] x  (3N) positions (x0, y0, z0, x1, ...), mm; N ≥ 1
+Vec3 mean_position(const Eigen::VectorXd& x);
+
 }  // namespace softinv

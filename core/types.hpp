@@ -20,4 +20,7 @@ using SparseRowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
+/// Standard gravity in the project's units, mm/s² (the shipped robots' |g|).
+inline constexpr double kStandardGravity = 9810.0;
+
 }  // namespace softinv

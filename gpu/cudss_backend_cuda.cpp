@@ -28,7 +28,7 @@ namespace softinv::gpu {
 
 namespace {
 
-constexpr const char* kName = "gpu-cudss";
+constexpr const char* kCudssName = "gpu-cudss";
 
 const char* cudss_status_text(cudssStatus_t status) {
   switch (status) {
@@ -108,7 +108,7 @@ class CudssBackend final : public ComplianceBackend {
   ~CudssBackend() override;
   CudssBackend(const CudssBackend&) = delete;
   CudssBackend& operator=(const CudssBackend&) = delete;
-  [[nodiscard]] std::string name() const override { return kName; }
+  [[nodiscard]] std::string name() const override { return kCudssName; }
   void analyze(const SparseMatrix& A) override;
   void factorize(const SparseMatrix& A) override;
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
@@ -176,7 +176,7 @@ void CudssBackend::upload_values(const SparseMatrix& A) {
 
 void CudssBackend::analyze(const SparseMatrix& A) {
   const auto start = std::chrono::steady_clock::now();
-  check_system_matrix(A, kName);
+  check_system_matrix(A, kCudssName);
   factorized_ = false;
   factorized_once_ = false;
   release_matrix();
@@ -212,8 +212,8 @@ void CudssBackend::analyze(const SparseMatrix& A) {
 
 void CudssBackend::factorize(const SparseMatrix& A) {
   const auto start = std::chrono::steady_clock::now();
-  check_same_pattern(A, n_, nnz_A_, kName);
-  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kName);
+  check_same_pattern(A, n_, nnz_A_, kCudssName);
+  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kCudssName);
   factorized_ = false;
   upload_values(A);
   if (factorized_once_)
@@ -225,7 +225,7 @@ void CudssBackend::factorize(const SparseMatrix& A) {
   SOFTINV_CUDSS_CHECK(cudssDataGet(handle_, data_, CUDSS_DATA_INFO, &info, sizeof(info), &written));
   ctx_.synchronize();
   if (info != 0)
-    throw NumericalError(std::string(kName) +
+    throw NumericalError(std::string(kCudssName) +
                          ": the system matrix is not positive definite (cuDSS factorisation info " +
                          std::to_string(info) + ")");
   factorized_once_ = true;
@@ -235,13 +235,13 @@ void CudssBackend::factorize(const SparseMatrix& A) {
 
 void CudssBackend::check_factorized(const char* call) const {
   if (!factorized_)
-    throw InvalidArgument(std::string(kName) + ": expected factorize() before " + call + ", got none");
+    throw InvalidArgument(std::string(kCudssName) + ": expected factorize() before " + call + ", got none");
 }
 
 void CudssBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const auto start = std::chrono::steady_clock::now();
   check_factorized("solve()");
-  check_size("a right-hand side", b.size(), n_, kName);
+  check_size("a right-hand side", b.size(), n_, kCudssName);
   const auto bytes = sizeof(double) * static_cast<std::size_t>(n_);
   SOFTINV_GPU_CHECK(cudaMemcpyAsync(vec_b_.data(), b.data(), bytes, cudaMemcpyHostToDevice, ctx_.stream()));
   execute(CUDSS_PHASE_SOLVE, vec_x_desc_.get(), vec_b_desc_.get(), "cudssExecute(SOLVE)");
@@ -255,7 +255,7 @@ void CudssBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
 void CudssBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
   const auto start = std::chrono::steady_clock::now();
   check_factorized("compliance()");
-  check_size("a Jacobian with a number of columns", H.cols(), n_, kName);
+  check_size("a Jacobian with a number of columns", H.cols(), n_, kCudssName);
   const Index m = H.rows();
   W.resize(m, m);
   if (m == 0) return;
@@ -287,7 +287,7 @@ void CudssBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
 }
 
 void CudssBackend::correct(const SparseRowMatrix& H, const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) {
-  timings_.correct_ms = correct_by_solve(*this, n_, H, lambda, dx, kName);
+  timings_.correct_ms = correct_by_solve(*this, n_, H, lambda, dx, kCudssName);
 }
 
 }  // namespace

@@ -18,11 +18,11 @@ namespace softinv::gpu {
 
 namespace {
 
-constexpr const char* kName = "gpu-dense";
+constexpr const char* kDenseName = "gpu-dense";
 
 class DenseBackend final : public ComplianceBackend {
  public:
-  [[nodiscard]] std::string name() const override { return kName; }
+  [[nodiscard]] std::string name() const override { return kDenseName; }
   void analyze(const SparseMatrix& A) override;
   void factorize(const SparseMatrix& A) override;
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
@@ -49,7 +49,7 @@ class DenseBackend final : public ComplianceBackend {
 
 void DenseBackend::analyze(const SparseMatrix& A) {
   const auto start = std::chrono::steady_clock::now();
-  check_system_matrix(A, kName);
+  check_system_matrix(A, kDenseName);
   n_ = 0;
   factorized_ = false;
   const Index n = A.rows();
@@ -58,7 +58,7 @@ void DenseBackend::analyze(const SparseMatrix& A) {
   SOFTINV_GPU_CHECK(cudaMemGetInfo(&free_bytes, &total_bytes));
   const double need = 8.0 * static_cast<double>(n) * static_cast<double>(n);
   if (need > 0.8 * static_cast<double>(free_bytes))
-    throw InvalidArgument(std::string(kName) + ": expected a body whose dense matrix fits the device (" +
+    throw InvalidArgument(std::string(kDenseName) + ": expected a body whose dense matrix fits the device (" +
                           std::to_string(free_bytes >> 20) + " MiB free), got n = " + std::to_string(n) +
                           " (" + std::to_string(static_cast<long long>(need / 1048576.0)) +
                           " MiB); use gpu-sparse");
@@ -82,8 +82,8 @@ void DenseBackend::analyze(const SparseMatrix& A) {
 
 void DenseBackend::factorize(const SparseMatrix& A) {
   const auto start = std::chrono::steady_clock::now();
-  check_same_pattern(A, n_, nnz_, kName);
-  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kName);
+  check_same_pattern(A, n_, nnz_, kDenseName);
+  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kDenseName);
   factorized_ = false;
   const auto n = static_cast<int>(n_);
   values_.upload(A.valuePtr(), static_cast<std::size_t>(nnz_), ctx_.stream());
@@ -96,7 +96,7 @@ void DenseBackend::factorize(const SparseMatrix& A) {
   SOFTINV_GPU_CHECK(cudaMemcpyAsync(&info, info_.data(), sizeof(int), cudaMemcpyDeviceToHost, ctx_.stream()));
   ctx_.synchronize();
   if (info != 0)
-    throw NumericalError(std::string(kName) +
+    throw NumericalError(std::string(kDenseName) +
                          ": the system matrix is not positive definite (cuSOLVER potrf: "
                          "leading minor " +
                          std::to_string(info) + " of " + std::to_string(n_) + " is not positive)");
@@ -106,13 +106,13 @@ void DenseBackend::factorize(const SparseMatrix& A) {
 
 void DenseBackend::check_factorized() const {
   if (!factorized_)
-    throw InvalidArgument(std::string(kName) + ": expected factorize() before solving, got none");
+    throw InvalidArgument(std::string(kDenseName) + ": expected factorize() before solving, got none");
 }
 
 void DenseBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const auto start = std::chrono::steady_clock::now();
   check_factorized();
-  check_size("a right-hand side", b.size(), n_, kName);
+  check_size("a right-hand side", b.size(), n_, kDenseName);
   const auto n = static_cast<int>(n_);
   rhs_.upload(b.data(), static_cast<std::size_t>(n_), ctx_.stream());
   SOFTINV_GPU_CHECK(cusolverDnDpotrs(ctx_.cusolver(), CUBLAS_FILL_MODE_LOWER, n, 1, L_.data(), n, rhs_.data(),
@@ -127,7 +127,7 @@ void DenseBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
 void DenseBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
   const auto start = std::chrono::steady_clock::now();
   check_factorized();
-  check_size("a Jacobian with a number of columns", H.cols(), n_, kName);
+  check_size("a Jacobian with a number of columns", H.cols(), n_, kDenseName);
   const Index m = H.rows();
   const auto count = static_cast<std::size_t>(n_) * static_cast<std::size_t>(m);
   rhs_.reserve(count);
@@ -146,7 +146,7 @@ void DenseBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
 }
 
 void DenseBackend::correct(const SparseRowMatrix& H, const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) {
-  timings_.correct_ms = correct_by_solve(*this, n_, H, lambda, dx, kName);
+  timings_.correct_ms = correct_by_solve(*this, n_, H, lambda, dx, kDenseName);
 }
 
 }  // namespace

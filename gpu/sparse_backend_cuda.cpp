@@ -22,7 +22,7 @@ namespace softinv::gpu {
 
 namespace {
 
-constexpr const char* kName = "gpu-sparse";
+constexpr const char* kSparseName = "gpu-sparse";
 /// The right-hand sides of SpSM are padded to a multiple of this many columns, so that a changing number of
 /// constraint rows re-runs the (costly) analysis only when it crosses a multiple.
 constexpr Index kColumnGranularity = 32;
@@ -34,7 +34,7 @@ void upload_vector(DeviceBuffer<T>& dst, const std::vector<T>& src, cudaStream_t
 
 class SparseBackend final : public ComplianceBackend {
  public:
-  [[nodiscard]] std::string name() const override { return kName; }
+  [[nodiscard]] std::string name() const override { return kSparseName; }
   void analyze(const SparseMatrix& A) override;
   void factorize(const SparseMatrix& A) override;
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
@@ -70,7 +70,7 @@ class SparseBackend final : public ComplianceBackend {
 
 void SparseBackend::analyze(const SparseMatrix& A) {
   const auto start = std::chrono::steady_clock::now();
-  check_system_matrix(A, kName);
+  check_system_matrix(A, kSparseName);
   n_ = 0;
   factorized_ = false;
   solve_block_.reset();
@@ -114,8 +114,8 @@ void SparseBackend::spread_factor_values() {
 
 void SparseBackend::factorize(const SparseMatrix& A) {
   const auto start = std::chrono::steady_clock::now();
-  check_same_pattern(A, n_, nnz_A_, kName);
-  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kName);
+  check_same_pattern(A, n_, nnz_A_, kSparseName);
+  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kSparseName);
   factorized_ = false;
   host_factor_.factorize(A);
   spread_factor_values();
@@ -137,8 +137,8 @@ void SparseBackend::factorize(const SparseMatrix& A) {
 void SparseBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const auto start = std::chrono::steady_clock::now();
   if (!factorized_)
-    throw InvalidArgument(std::string(kName) + ": expected factorize() before solve(), got none");
-  check_size("a right-hand side", b.size(), n_, kName);
+    throw InvalidArgument(std::string(kSparseName) + ": expected factorize() before solve(), got none");
+  check_size("a right-hand side", b.size(), n_, kSparseName);
   double* staged = vec_host_.data();
   for (Index i = 0; i < n_; ++i) staged[i] = b[perm_[static_cast<std::size_t>(i)]];  // P b
   const auto bytes = sizeof(double) * static_cast<std::size_t>(n_);
@@ -165,8 +165,8 @@ void SparseBackend::prepare_compliance_solve(Index columns) {
 void SparseBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
   const auto start = std::chrono::steady_clock::now();
   if (!factorized_)
-    throw InvalidArgument(std::string(kName) + ": expected factorize() before compliance(), got none");
-  check_size("a Jacobian with a number of columns", H.cols(), n_, kName);
+    throw InvalidArgument(std::string(kSparseName) + ": expected factorize() before compliance(), got none");
+  check_size("a Jacobian with a number of columns", H.cols(), n_, kSparseName);
   const Index m = H.rows();
   if (m == 0) {
     W.resize(0, 0);
@@ -186,7 +186,7 @@ void SparseBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
 }
 
 void SparseBackend::correct(const SparseRowMatrix& H, const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) {
-  timings_.correct_ms = correct_by_solve(*this, n_, H, lambda, dx, kName);
+  timings_.correct_ms = correct_by_solve(*this, n_, H, lambda, dx, kSparseName);
 }
 
 }  // namespace

@@ -17,10 +17,10 @@ namespace softinv::robots {
 
 namespace {
 
-constexpr double kYoung = 500.0;  // kPa
-constexpr double kPoisson = 0.3;
-constexpr double kMaxTargetShift = 5.0;   // mm per step (SoftRobots.Inverse maxShiftToTarget)
-constexpr double kContactDistance = 0.0;  // mm
+constexpr double kRingYoung = 500.0;  // kPa
+constexpr double kRingPoisson = 0.3;
+constexpr double kRingMaxTargetShift = 5.0;   // mm per step (SoftRobots.Inverse maxShiftToTarget)
+constexpr double kSlopeContactDistance = 0.0;  // mm
 
 double radius_xy(const TetMesh& mesh, Index i) { return std::hypot(mesh.V(i, 0), mesh.V(i, 1)); }
 
@@ -120,7 +120,7 @@ CircularRobot::CircularRobot(const RobotOptions& options, const CircularScenario
   }
   const TetMesh mesh = ring_mesh(options);
   outer_radius_ = max_radius(mesh);
-  auto body = std::make_unique<DeformableBody>(mesh, kYoung, kPoisson, ring_body_settings());
+  auto body = std::make_unique<DeformableBody>(mesh, kRingYoung, kRingPoisson, ring_body_settings());
   const double slope = options.slope_deg * std::numbers::pi / 180.0;
   uphill_ = Vec3(std::cos(slope), std::sin(slope), 0.0);
   rest_barycentre_ = barycentre(body->x);
@@ -132,7 +132,7 @@ CircularRobot::CircularRobot(const RobotOptions& options, const CircularScenario
   plane.point = heights.minCoeff() * n;
   scene_.plane_contacts.push_back(
       {0, ring_contact_nodes(mesh, scenario.collision_sectors, scenario.collision_levels), plane});
-  scene_.proximity = {scenario.alarm_distance, kContactDistance};
+  scene_.proximity = {scenario.alarm_distance, kSlopeContactDistance};
   // As SOFA: candidates within the alarm distance at the step's start, not those that gravity's free fall
   // (h² g = 0.9 mm a step) brings near the slope, which would add the rim's next angle most of the time.
   scene_.contact_detection = ContactDetection::StepStart;
@@ -140,7 +140,7 @@ CircularRobot::CircularRobot(const RobotOptions& options, const CircularScenario
   for (auto& cable : wheel_cables(mesh, 0)) scene_.actuators.emplace_back(std::move(cable));
   PositionEffector effector = PositionEffector::at_centre(0, mesh.num_nodes());
   effector.set_axes({true, true, false});  // the ring moves in its plane; nothing drives z
-  effector.set_max_target_shift(kMaxTargetShift);
+  effector.set_max_target_shift(kRingMaxTargetShift);
   effector.set_target(rest_barycentre_);
   scene_.effectors.push_back(std::move(effector));
   scene_.deformables.push_back(std::move(body));

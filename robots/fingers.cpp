@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/errors.hpp"
+#include "core/mesh.hpp"
 #include "core/mesh_generation.hpp"
 #include "core/mesh_io.hpp"
 #include "core/point_embedding.hpp"
@@ -14,9 +15,9 @@ namespace softinv::robots {
 
 namespace {
 
-constexpr double kYoung = 600.0;           // kPa
-constexpr double kPoisson = 0.45;
-constexpr double kContactDistance = 1.0;   // mm: "contact when closer than 1"
+constexpr double kBarYoung = 600.0;           // kPa
+constexpr double kBarPoisson = 0.45;
+constexpr double kFingertipContactDistance = 1.0;   // mm: "contact when closer than 1"
 constexpr double kAlarmDistance = 6.0;     // mm
 // ε, unscaled. The published 1e-3 goes with the reference's scaling (by the whole actuator-and-contact block
 // of W). Measured on the default scenario (generated bar; controlled points then on the axis): scaled by
@@ -25,7 +26,7 @@ constexpr double kAlarmDistance = 6.0;     // mm
 // bar sags 1.5 mm and barely bends (2.1 mm); 1e-6 dropped a finger there (1.2 mm). With the points on the
 // surface: 1e-5 0.87 mm, 3e-6 0.60 mm, 1e-6 0.53 mm, all three fingers sticking; 3e-6 keeps a margin from
 // the finger-dropping local optimum.
-constexpr double kEnergyWeight = 3e-6;
+constexpr double kFingersEnergyWeight = 3e-6;
 // Contact patch of a fingertip: its local-minimum contact plus every bar surface node within this distance of
 // the sphere (twice the contact distance). Measured on the default scenario (mean contact variables, paper 12;
 // mean tracking error): 0 (local minima only) 9.0, 0.603 mm; 1 mm (the contact distance) 10.3, 0.603 mm;
@@ -33,25 +34,15 @@ constexpr double kEnergyWeight = 3e-6;
 // The extra contacts are mostly inactive (3.0 sticking on average in all four).
 constexpr double kPatchDistance = 2.0;     // mm
 constexpr double kMinNormalForce = 20.0;   // mN (0.02 N)
-constexpr double kMaxTargetShift = 5.0;    // mm per step
+constexpr double kFingersMaxTargetShift = 5.0;    // mm per step
 constexpr double kEffectorInset = 0.1;     // controlled points at 10 % of the length from each end
-
-Vec3 barycentre(const Eigen::VectorXd& x) { return x.reshaped(3, x.size() / 3).rowwise().mean(); }
-
-/// Outward unit normal of surface triangle f.
-Vec3 triangle_normal(const TetMesh& mesh, Index f) {
-  const Vec3 a = mesh.V.row(mesh.surface(f, 0)).transpose();
-  const Vec3 b = mesh.V.row(mesh.surface(f, 1)).transpose();
-  const Vec3 c = mesh.V.row(mesh.surface(f, 2)).transpose();
-  return (b - a).cross(c - a).normalized();
-}
 
 /// The normal of the long face that faces +y most (+y itself for an axis-aligned box).
 Vec3 side_face_normal(const TetMesh& mesh) {
   Vec3 best = Vec3::UnitY();
   double best_dot = -2.0;
   for (Index f = 0; f < mesh.surface.rows(); ++f) {
-    const Vec3 n = triangle_normal(mesh, f);
+    const Vec3 n = surface_triangle_normal(mesh, f);
     if (n.y() > best_dot + 1e-9) {
       best_dot = n.y();
       best = n;
@@ -66,7 +57,7 @@ Vec3 side_face_normal(const TetMesh& mesh) {
 Vec3 fingertip_centre(const TetMesh& mesh, const Vec3& section_centre, double x, const Vec3& side, double radius) {
   const double face = (mesh.V * side).maxCoeff();
   const Vec3 p0(x, section_centre.y(), section_centre.z());
-  return p0 + (face - side.dot(p0) + radius + kContactDistance) * side;
+  return p0 + (face - side.dot(p0) + radius + kFingertipContactDistance) * side;
 }
 
 ActuatorLimits fingertip_limits(const FingersScenario& sc, double start) {
@@ -104,7 +95,7 @@ BodySettings bar_body_settings() {
   s.model = ElasticModel::Corotational;
   s.mass_model = MassModel::Uniform;
   s.total_mass = 0.1;
-  s.gravity = Vec3(9810.0, 0.0, 0.0);
+  s.gravity = Vec3(kStandardGravity, 0.0, 0.0);
   return s;
 }
 
@@ -116,8 +107,8 @@ double FingersScenario::bend_at(int step) const {
 
 FingersRobot::FingersRobot(const RobotOptions& options, const FingersScenario& scenario) : scenario_(scenario) {
   const TetMesh mesh = bar_mesh(options);
-  auto body = std::make_unique<DeformableBody>(mesh, kYoung, kPoisson, bar_body_settings());
-  rest_barycentre_ = barycentre(body->x);
+  auto body = std::make_unique<DeformableBody>(mesh, kBarYoung, kBarPoisson, bar_body_settings());
+  rest_barycentre_ = mean_position(body->x);
   normal_ = side_face_normal(mesh);
   const double x_min = mesh.V.col(0).minCoeff(), x_max = mesh.V.col(0).maxCoeff(), length = x_max - x_min;
   const Vec3 centre = rest_barycentre_;
@@ -142,7 +133,7 @@ FingersRobot::FingersRobot(const RobotOptions& options, const FingersScenario& s
     sphere.patch_distance = kPatchDistance;
     scene_.sphere_contacts.push_back({0, sphere});
   }
-  scene_.proximity = {kAlarmDistance, kContactDistance};
+  scene_.proximity = {kAlarmDistance, kFingertipContactDistance};
 
   // Controlled points on the surface (as the paper's), on the long face no finger touches, in the bar's
   // mid-plane: near both ends (they rise toward +normal as the bar bends round the single finger) and at the
@@ -156,13 +147,13 @@ FingersRobot::FingersRobot(const RobotOptions& options, const FingersScenario& s
     const Vec3 on_axis(x, centre.y(), centre.z());
     const Vec3 p = on_axis + (side_face - side.dot(on_axis)) * side;
     PositionEffector effector = PositionEffector::at_point(embed_point(mesh, p, 0, "fingers: controlled point"));
-    effector.set_max_target_shift(kMaxTargetShift);
+    effector.set_max_target_shift(kFingersMaxTargetShift);
     effector.set_target(p);
     rest_points_.push_back(p);
     scene_.effectors.push_back(std::move(effector));
   }
-  scene_.control.energy_weight = kEnergyWeight;
-  scene_.control.scale_energy_weight = false;  // see kEnergyWeight
+  scene_.control.energy_weight = kFingersEnergyWeight;
+  scene_.control.scale_energy_weight = false;  // see kFingersEnergyWeight
   scene_.control.min_total_normal_force = kMinNormalForce;
   scene_.dt = 0.01;
 }
@@ -177,7 +168,7 @@ void FingersRobot::update_targets(int step, double /*time*/) {
 void FingersRobot::observe(const StepRecord& record) {
   ++steps_;
   const Vec3 g = bar_body_settings().gravity.normalized();
-  const double drift = std::abs((barycentre(scene_.deformables.front()->x) - rest_barycentre_).dot(g));
+  const double drift = std::abs((mean_position(scene_.deformables.front()->x) - rest_barycentre_).dot(g));
   max_drift_ = std::max(max_drift_, drift);
   double error = 0.0;
   for (std::size_t i = 0; i < record.effector_positions.size(); ++i) {

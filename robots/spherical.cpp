@@ -9,6 +9,7 @@
 
 #include "core/collision_surface.hpp"
 #include "core/errors.hpp"
+#include "core/mesh.hpp"
 #include "core/mesh_generation.hpp"
 #include "robots/robot_catalog.hpp"
 
@@ -16,11 +17,8 @@ namespace softinv::robots {
 
 namespace {
 
-constexpr double kGravity = 9810.0;       // mm/s², along −z
-constexpr double kContactDistance = 0.0;  // mm
+constexpr double kFloorContactDistance = 0.0;  // mm
 constexpr double kFlatTolerance = 1e-3;   // mm: gmsh puts a flat face's nodes on its plane to round-off
-
-Vec3 barycentre(const Eigen::VectorXd& x) { return x.reshaped(3, x.size() / 3).rowwise().mean(); }
 
 /// Rows of mesh.surface on the outer icosahedron (not the cavity), as cavity_surface splits them.
 std::vector<Index> outer_triangles(const TetMesh& mesh, const IcosahedralBodyParams& params) {
@@ -39,11 +37,6 @@ std::vector<Index> outer_triangles(const TetMesh& mesh, const IcosahedralBodyPar
   return rows;
 }
 
-Vec3 triangle_normal(const TetMesh& mesh, Index f) {
-  const Vec3 a = mesh.V.row(mesh.surface(f, 0)), b = mesh.V.row(mesh.surface(f, 1)), c = mesh.V.row(mesh.surface(f, 2));
-  return (b - a).cross(c - a).normalized();
-}
-
 /// Turns the mesh about the origin so that the outer face most facing −z faces exactly −z; returns the
 /// outer-surface nodes.
 std::vector<Index> rest_on_a_face(TetMesh& mesh, const IcosahedralBodyParams& params) {
@@ -51,10 +44,10 @@ std::vector<Index> rest_on_a_face(TetMesh& mesh, const IcosahedralBodyParams& pa
   if (outer.empty()) throw MeshError("spherical: the icosahedral body has no outer surface triangle");
   Index lowest = outer.front();
   for (const Index f : outer) {
-    if (triangle_normal(mesh, f).z() < triangle_normal(mesh, lowest).z()) lowest = f;
+    if (surface_triangle_normal(mesh, f).z() < surface_triangle_normal(mesh, lowest).z()) lowest = f;
   }
   const Eigen::Matrix3d R =
-      Eigen::Quaterniond::FromTwoVectors(triangle_normal(mesh, lowest), -Vec3::UnitZ()).toRotationMatrix();
+      Eigen::Quaterniond::FromTwoVectors(surface_triangle_normal(mesh, lowest), -Vec3::UnitZ()).toRotationMatrix();
   mesh.V = (mesh.V * R.transpose()).eval();
   Eigen::MatrixX3i F(static_cast<Index>(outer.size()), 3);
   for (Index i = 0; i < F.rows(); ++i) F.row(i) = mesh.surface.row(outer[static_cast<std::size_t>(i)]);
@@ -131,9 +124,9 @@ SphericalRobot::SphericalRobot(const RobotOptions& options, const SphericalScena
   settings.total_mass = scenario.total_mass;
   settings.rayleigh_mass = scenario.rayleigh_mass;
   settings.rayleigh_stiffness = scenario.rayleigh_stiffness;
-  settings.gravity = Vec3(0.0, 0.0, -kGravity);
+  settings.gravity = Vec3(0.0, 0.0, -kStandardGravity);
   auto body = std::make_unique<DeformableBody>(mesh, scenario.young, scenario.poisson, settings);
-  rest_barycentre_ = barycentre(body->x);
+  rest_barycentre_ = mean_position(body->x);
   rolling_radius_ = rest_barycentre_.z() - z_min;
 
   const StiffnessLimits stiffness{scenario.young / scenario.young_ratio, scenario.young * scenario.young_ratio,
@@ -146,7 +139,7 @@ SphericalRobot::SphericalRobot(const RobotOptions& options, const SphericalScena
 
   scene_.plane_contacts.push_back(
       {0, spread_nodes(mesh.V, outer_nodes, scenario.candidate_count), PlaneObstacle{Vec3(0.0, 0.0, z_min), Vec3::UnitZ()}});
-  scene_.proximity = {scenario.alarm_distance, kContactDistance};
+  scene_.proximity = {scenario.alarm_distance, kFloorContactDistance};
   scene_.contact_detection = ContactDetection::StepStart;
 
   // Controlled: the barycentre, a node of the top face (its front-most) and the front-most node.

@@ -18,8 +18,8 @@ namespace softinv::robots {
 
 namespace {
 
-constexpr double kEnergyWeight = 0.1;     // published for the trunk
-constexpr double kMaxTargetShift = 5.0;   // mm per step
+constexpr double kTrunkEnergyWeight = 0.1;     // published for the trunk
+constexpr double kTrunkMaxTargetShift = 5.0;   // mm per step
 constexpr double kTipEmbedding = 1.0;     // mm: the tip point may lie this far outside the coarse mesh
 constexpr double kRadius = 20.0;          // mm: circle of the tip's target about the trunk's axis
 constexpr int kReachSteps = 60;
@@ -36,11 +36,11 @@ class TrunkRobot final : public Robot {
     start_ = Vec3(0.0, 0.0, mesh.V.col(2).maxCoeff());
     PositionEffector effector = PositionEffector::at_point(embed_point(mesh, start_, 0, "trunk tip", kTipEmbedding));
     effector.set_axes({true, true, false});
-    effector.set_max_target_shift(kMaxTargetShift);
+    effector.set_max_target_shift(kTrunkMaxTargetShift);
     effector.set_target(start_);
     scene_.effectors.push_back(std::move(effector));
     scene_.deformables.push_back(std::move(body));
-    scene_.control.energy_weight = kEnergyWeight;
+    scene_.control.energy_weight = kTrunkEnergyWeight;
     scene_.control.scale_energy_weight = true;
     scene_.dt = 0.01;
   }

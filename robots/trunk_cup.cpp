@@ -9,6 +9,7 @@
 #include "core/cable_actuator.hpp"
 #include "core/collision_surface.hpp"
 #include "core/errors.hpp"
+#include "core/mesh.hpp"
 #include "core/mesh_generation.hpp"
 #include "core/mesh_io.hpp"
 #include "core/point_subsampling.hpp"
@@ -22,7 +23,6 @@ constexpr double kCupYoung = 1000.0;  // kPa: a stiff rubber, stiffer than the t
 constexpr double kCupPoisson = 0.3;
 constexpr double kCupMass = 0.01;     // kg
 constexpr double kRayleigh = 0.1;     // α_m and α_k, as the trunk
-constexpr double kGravity = 9810.0;   // mm/s², along −y
 constexpr double kBaseBox = 20.0;     // mm: the fixed box [−20, 20]² × [0, 20]
 constexpr double kMinTrunkLength = 100.0;  // mm: a mesh shorter than this is not a trunk along +z
 // Chord sagitta of the cup's inner wall between surface nodes (h² / 8r ≈ 4.3² / 176 ≈ 0.1 mm): the cup's wall
@@ -34,12 +34,6 @@ Vec3 mean_of(const Eigen::VectorXd& x, const std::vector<Index>& nodes) {
   Vec3 s = Vec3::Zero();
   for (const Index i : nodes) s += x.segment<3>(3 * i);
   return s / static_cast<double>(nodes.size());
-}
-
-Index nearest_node(const TetMesh& mesh, const Vec3& p) {
-  Index best = 0;
-  (mesh.V.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
-  return best;
 }
 
 /// Smooth 0 → 1 over [0, len] steps (cubic smoothstep, zero slope at both ends).
@@ -88,7 +82,7 @@ BodySettings trunk_body_settings() {
   s.total_mass = 0.042;
   s.rayleigh_mass = kRayleigh;
   s.rayleigh_stiffness = kRayleigh;
-  s.gravity = Vec3(0.0, -kGravity, 0.0);
+  s.gravity = Vec3(0.0, -kStandardGravity, 0.0);
   return s;
 }
 
@@ -141,10 +135,10 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
     if (cup.V(i, 2) >= params.height - 1e-6 * params.height) cup_rim_.push_back(i);
   }
   if (cup_bottom_.empty() || cup_rim_.empty()) throw MeshError("trunk-cup: the cup has no bottom or rim node");
-  std::vector<Index> controlled{nearest_node(cup, Vec3::Zero())};
+  std::vector<Index> controlled{nearest_node(cup.V, Vec3::Zero())};
   for (int k = 0; k < 3; ++k) {
     const double a = 2.0 * std::numbers::pi * k / 3.0;
-    controlled.push_back(nearest_node(cup, Vec3(params.outer_radius * std::cos(a), params.outer_radius * std::sin(a), params.height)));
+    controlled.push_back(nearest_node(cup.V, Vec3(params.outer_radius * std::cos(a), params.outer_radius * std::sin(a), params.height)));
   }
   place_cup(cup, trunk);
   controlled_ = controlled;

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "core/cable_actuator.hpp"
+#include "core/mesh.hpp"
 #include "robots/circular.hpp"
 #include "robots/robot_catalog.hpp"
 
@@ -18,10 +19,10 @@ namespace softinv::robots {
 
 namespace {
 
-constexpr double kYoung = 500.0;  // kPa, as the circular robot
-constexpr double kPoisson = 0.3;
-constexpr double kEnergyWeight = 1e-3;   // QPInverseProblemSolver's default epsilon (the tutorial sets none)
-constexpr double kMaxTargetShift = 5.0;  // mm per step
+constexpr double kWheelYoung = 500.0;  // kPa, as the circular robot
+constexpr double kWheelPoisson = 0.3;
+constexpr double kWheelEnergyWeight = 1e-3;   // QPInverseProblemSolver's default epsilon (the tutorial sets none)
+constexpr double kWheelMaxTargetShift = 5.0;  // mm per step
 constexpr double kFixedBand = 0.5;       // mm above the lowest node
 constexpr double kDrop = 4.0;            // mm
 constexpr double kSway = 3.0;            // mm
@@ -30,17 +31,11 @@ constexpr int kSwayPeriod = 200;  // steps of one full left–right swing
 constexpr int kSteps = kDropSteps + kSwayPeriod + 50;
 
 /// Node nearest to p, mm.
-Index nearest_node(const TetMesh& mesh, const Vec3& p) {
-  Index best = 0;
-  (mesh.V.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
-  return best;
-}
-
 class WheelRobot final : public Robot {
  public:
   explicit WheelRobot(const RobotOptions& options) {
     const TetMesh mesh = ring_mesh(options);
-    auto body = std::make_unique<DeformableBody>(mesh, kYoung, kPoisson, ring_body_settings());
+    auto body = std::make_unique<DeformableBody>(mesh, kWheelYoung, kWheelPoisson, ring_body_settings());
     const double y_min = mesh.V.col(1).minCoeff();
     std::vector<Index> fixed;
     for (Index i = 0; i < mesh.num_nodes(); ++i) {
@@ -48,16 +43,16 @@ class WheelRobot final : public Robot {
     }
     body->fix_nodes(fixed);
     const double z_mid = 0.5 * (mesh.V.col(2).minCoeff() + mesh.V.col(2).maxCoeff());
-    const Index top = nearest_node(mesh, Vec3(0.0, mesh.V.col(1).maxCoeff(), z_mid));
+    const Index top = nearest_node(mesh.V, Vec3(0.0, mesh.V.col(1).maxCoeff(), z_mid));
     start_ = mesh.V.row(top).transpose();
     for (auto& cable : wheel_cables(mesh, 0)) scene_.actuators.emplace_back(std::move(cable));
     PositionEffector effector = PositionEffector::at_node(0, top);
     effector.set_axes({true, true, false});
-    effector.set_max_target_shift(kMaxTargetShift);
+    effector.set_max_target_shift(kWheelMaxTargetShift);
     effector.set_target(start_);
     scene_.effectors.push_back(std::move(effector));
     scene_.deformables.push_back(std::move(body));
-    scene_.control.energy_weight = kEnergyWeight;
+    scene_.control.energy_weight = kWheelEnergyWeight;
     scene_.control.scale_energy_weight = true;
     scene_.dt = 0.01;
   }

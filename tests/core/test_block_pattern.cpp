@@ -10,6 +10,7 @@
 #include "core/mesh_generation.hpp"
 
 namespace softinv {
+namespace block_pattern_test {
 namespace {
 
 using Mat12 = Eigen::Matrix<double, 12, 12>;
@@ -75,4 +76,5 @@ TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
 }
 
 }  // namespace
+}  // namespace block_pattern_test
 }  // namespace softinv

@@ -11,6 +11,7 @@
 #include "core/errors.hpp"
 
 namespace softinv {
+namespace collision_bvh_test {
 namespace {
 
 std::vector<AabbTree::Box> random_boxes(std::mt19937& rng, int n, double spread) {
@@ -72,4 +73,5 @@ TEST(AabbTree, EmptyAndBadInput) {
 }
 
 }  // namespace
+}  // namespace collision_bvh_test
 }  // namespace softinv

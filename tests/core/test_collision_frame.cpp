@@ -14,6 +14,7 @@
 #include "core/mesh_generation.hpp"
 
 namespace softinv {
+namespace collision_frame_test {
 namespace {
 
 /// Unit vectors and cross products of unit vectors: a few eps of round-off.
@@ -138,4 +139,5 @@ TEST(ContactFrame, StableWhenThePlaneTiltsSlightly) {
 }
 
 }  // namespace
+}  // namespace collision_frame_test
 }  // namespace softinv

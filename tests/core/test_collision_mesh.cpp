@@ -15,6 +15,7 @@
 #include "core/mesh_generation.hpp"
 
 namespace softinv {
+namespace collision_mesh_test {
 namespace {
 
 /// Positions are O(10–100) mm: distances of a few flops carry ~100·eps relative round-off.
@@ -131,4 +132,5 @@ TEST(MeshContacts, NonFinitePositionsNameBodyAndNode) {
 }
 
 }  // namespace
+}  // namespace collision_mesh_test
 }  // namespace softinv

@@ -15,6 +15,7 @@
 #include "core/mesh_generation.hpp"
 
 namespace softinv {
+namespace collision_plane_test {
 namespace {
 
 /// Coordinates are O(10) mm; a rotation and a dot product carry a few eps of relative round-off.
@@ -87,4 +88,5 @@ TEST(PlaneContacts, BadInput) {
 }
 
 }  // namespace
+}  // namespace collision_plane_test
 }  // namespace softinv

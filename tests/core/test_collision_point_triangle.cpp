@@ -12,6 +12,7 @@
 #include "core/collision_point_triangle.hpp"
 
 namespace softinv {
+namespace collision_point_triangle_test {
 namespace {
 
 /// Coordinates are O(1): round-off in distances and dot products of a few flops is a few eps; 1e3·eps
@@ -114,4 +115,5 @@ TEST(PointTriangle, DegenerateTrianglesAreTheirSegments) {
 }
 
 }  // namespace
+}  // namespace collision_point_triangle_test
 }  // namespace softinv

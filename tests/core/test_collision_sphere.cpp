@@ -12,6 +12,7 @@
 #include "core/mesh_generation.hpp"
 
 namespace softinv {
+namespace collision_sphere_test {
 namespace {
 
 /// Positions are O(10) mm; distances after a projection carry ~100·eps relative round-off.
@@ -96,4 +97,5 @@ TEST_F(SphereOnBox, BadInput) {
 }
 
 }  // namespace
+}  // namespace collision_sphere_test
 }  // namespace softinv

@@ -22,6 +22,7 @@
 #include "test_constraint_fd.hpp"
 
 namespace softinv {
+namespace constraint_actuators_test {
 namespace {
 
 using test::Positions;
@@ -331,4 +332,5 @@ TEST(RigidForceActuator, RowsAreUnitVectorsAndValuesThePosition) {
 }
 
 }  // namespace
+}  // namespace constraint_actuators_test
 }  // namespace softinv

@@ -18,6 +18,7 @@
 #include "test_constraint_fd.hpp"
 
 namespace softinv {
+namespace constraint_rows_test {
 namespace {
 
 using test::Positions;
@@ -304,4 +305,5 @@ TEST(ContactRows, BadFrameNamesTheContact) {
 }
 
 }  // namespace
+}  // namespace constraint_rows_test
 }  // namespace softinv

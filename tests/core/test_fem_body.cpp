@@ -12,6 +12,7 @@
 #include "core/static_solver.hpp"
 
 namespace softinv {
+namespace fem_body_test {
 namespace {
 
 TetMesh small_beam(double h) {
@@ -188,4 +189,5 @@ TEST(FemBody, EnergyDecaysWithDampingAndNewtonConverges) {
 }
 
 }  // namespace
+}  // namespace fem_body_test
 }  // namespace softinv

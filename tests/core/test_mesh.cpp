@@ -15,6 +15,7 @@
 #include "core/mesh.hpp"
 
 namespace softinv {
+namespace mesh_test {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -174,4 +175,5 @@ TEST(Mesh, NodeSelectionsByBoxAndPlane) {
 }
 
 }  // namespace
+}  // namespace mesh_test
 }  // namespace softinv

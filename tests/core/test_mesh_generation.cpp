@@ -33,6 +33,7 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libgmsh.so\n
 #endif
 
 namespace softinv {
+namespace mesh_generation_test {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -293,4 +294,5 @@ TEST(MeshGeneration, VtkAsciiRoundTripsThroughReadMesh) {
 }
 
 }  // namespace
+}  // namespace mesh_generation_test
 }  // namespace softinv

@@ -16,6 +16,7 @@
 #include "core/vtk_reader.hpp"
 
 namespace softinv {
+namespace mesh_io_test {
 namespace {
 
 const std::filesystem::path kData = SOFTINV_TEST_DATA_DIR;
@@ -161,4 +162,5 @@ TEST(MeshIo, ReferenceStlSurfacesLoad) {
 }
 
 }  // namespace
+}  // namespace mesh_io_test
 }  // namespace softinv

@@ -15,6 +15,7 @@
 #include "core/vtk_reader.hpp"
 
 namespace softinv {
+namespace mesh_malformed_test {
 namespace {
 
 const std::filesystem::path kData = SOFTINV_TEST_DATA_DIR;
@@ -188,4 +189,5 @@ TEST(MeshMalformed, UnknownFormatAndMissingFile) {
 }
 
 }  // namespace
+}  // namespace mesh_malformed_test
 }  // namespace softinv

@@ -15,6 +15,7 @@
 #include "core/vtu_writer.hpp"
 
 namespace softinv {
+namespace mesh_vtu_test {
 namespace {
 
 /// The values of each named DataArray of an ASCII .vtu file, in file order.
@@ -110,4 +111,5 @@ TEST_F(VtuWriter, PvdListsEveryStepInOrder) {
 }
 
 }  // namespace
+}  // namespace mesh_vtu_test
 }  // namespace softinv

@@ -15,6 +15,7 @@
 #include "core/point_subsampling.hpp"
 
 namespace softinv {
+namespace point_subsampling_test {
 namespace {
 
 /// Brute-force check of the two properties; returns the number of violations.
@@ -79,4 +80,5 @@ TEST(PointSubsampling, BadInputIsRejected) {
 }
 
 }  // namespace
+}  // namespace point_subsampling_test
 }  // namespace softinv

@@ -9,6 +9,7 @@
 #include "core/tet_element.hpp"
 
 namespace softinv {
+namespace tet_element_test {
 namespace {
 
 constexpr double kE = 500.0;
@@ -248,4 +249,5 @@ TEST(TetElement, PolarRotationOfInvertedTetIsStillARotation) {
 }
 
 }  // namespace
+}  // namespace tet_element_test
 }  // namespace softinv

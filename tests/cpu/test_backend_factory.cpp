@@ -11,6 +11,7 @@
 #include "core/gpu_backends.hpp"
 
 namespace softinv {
+namespace backend_factory_test {
 namespace {
 
 TEST(BackendFactory, NamesRoundTripAndUnknownNamesAreRejected) {
@@ -41,4 +42,5 @@ TEST(BackendFactory, AutoPicksCpuWithoutGpuElseByBodySize) {
 }
 
 }  // namespace
+}  // namespace backend_factory_test
 }  // namespace softinv

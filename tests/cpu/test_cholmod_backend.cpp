@@ -13,6 +13,7 @@
 #include "tests/cpu/cpu_test_support.hpp"
 
 namespace softinv {
+namespace cholmod_backend_test {
 namespace {
 
 using test::box_body;
@@ -216,4 +217,5 @@ TEST(CholmodBackend, PatternChangeNeedsNewAnalysis) {
 }
 
 }  // namespace
+}  // namespace cholmod_backend_test
 }  // namespace softinv

@@ -21,6 +21,7 @@
 #include "tests/cpu/cpu_test_support.hpp"
 
 namespace softinv {
+namespace multifrontal_factor_test {
 namespace {
 
 using test::box_body;
@@ -178,4 +179,5 @@ TEST(MultifrontalFactor, RejectsASimplicialFactor) {
 }
 
 }  // namespace
+}  // namespace multifrontal_factor_test
 }  // namespace softinv

@@ -10,6 +10,7 @@
 #include "core/random_rows.hpp"
 
 namespace softinv {
+namespace random_rows_test {
 namespace {
 
 // Sums of a few O(1) terms: exact up to a few ulps.
@@ -116,4 +117,5 @@ TEST(RandomRows, BadInput) {
 }
 
 }  // namespace
+}  // namespace random_rows_test
 }  // namespace softinv

@@ -13,6 +13,7 @@
 #include "tests/cpu/cpu_test_support.hpp"
 
 namespace softinv {
+namespace shared_meshes_test {
 namespace {
 
 // As in test_cholmod_backend.cpp: cond(A)·eps with cond(A) ≲ 1e5 for these mass-dominated rest matrices.
@@ -71,4 +72,5 @@ INSTANTIATE_TEST_SUITE_P(ReferenceMeshes, SharedMesh,
                          });
 
 }  // namespace
+}  // namespace shared_meshes_test
 }  // namespace softinv

@@ -15,6 +15,7 @@
 #include "tests/gpu/gpu_test_support.hpp"
 
 namespace softinv::gpu_test {
+namespace gpu_backends_test {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -233,4 +234,5 @@ TEST(GpuBackends, DeviceQueriesAgree) {
 }
 
 }  // namespace
+}  // namespace gpu_backends_test
 }  // namespace softinv::gpu_test

@@ -13,6 +13,7 @@
 #include "solvers/pivoting.hpp"
 
 namespace softinv::robots {
+namespace circular_test {
 namespace {
 
 // Table II of the paper: the circular robot has 2238 DoFs and 9 contact variables (3 contacts) on
@@ -175,4 +176,5 @@ TEST(WheelRobot, TracksItsTargetWithoutContacts) {
 }
 
 }  // namespace
+}  // namespace circular_test
 }  // namespace softinv::robots

@@ -17,6 +17,7 @@
 #include "solvers/pivoting.hpp"
 
 namespace softinv::robots {
+namespace fingers_test {
 namespace {
 
 // Table II of the paper: the fingers scene has 1335 + 9 DoFs and 12 contact variables (4 contacts) on
@@ -203,4 +204,5 @@ TEST(FingersRobot, ReferenceMeshHoldsTheBar) {
 }
 
 }  // namespace
+}  // namespace fingers_test
 }  // namespace softinv::robots

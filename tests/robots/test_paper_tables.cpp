@@ -9,6 +9,7 @@
 #include "robots/paper_tables.hpp"
 
 namespace softinv::robots {
+namespace paper_tables_test {
 namespace {
 
 TEST(PaperTables, ABackendThatThrowsIsListedAndTheOtherRunsGoOn) {
@@ -34,4 +35,5 @@ TEST(PaperTables, ABackendThatThrowsIsListedAndTheOtherRunsGoOn) {
 }
 
 }  // namespace
+}  // namespace paper_tables_test
 }  // namespace softinv::robots

@@ -12,6 +12,7 @@
 #include "solvers/pivoting.hpp"
 
 namespace softinv::robots {
+namespace qpcc_fallback_test {
 namespace {
 
 /// Fails the full QPCC (some actuator free) with a launching point; with fail_all also the fallback's
@@ -144,4 +145,5 @@ TEST(QpccFallback, UnreachableMinimumNormalForceStillLeavesTheContactsSolved) {
 }
 
 }  // namespace
+}  // namespace qpcc_fallback_test
 }  // namespace softinv::robots

@@ -14,6 +14,7 @@
 #include "solvers/pivoting.hpp"
 
 namespace softinv::robots {
+namespace spherical_test {
 namespace {
 
 // Table II of the paper: the spherical robot has 3003 DoFs and 39 contact variables (13 contacts) on
@@ -150,4 +151,5 @@ TEST(SphericalRobot, DefaultScenarioRollsOntoTheNextFace) {
 }
 
 }  // namespace
+}  // namespace spherical_test
 }  // namespace softinv::robots

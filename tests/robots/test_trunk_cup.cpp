@@ -12,6 +12,7 @@
 #include "solvers/pivoting.hpp"
 
 namespace softinv::robots {
+namespace trunk_cup_test {
 namespace {
 
 // Table II of the paper: the trunk and the cup have 2127 + 3765 DoFs and 81 contact variables (27 contacts) on
@@ -157,4 +158,5 @@ TEST(TrunkRobot, RejectsABadSize) {
 }
 
 }  // namespace
+}  // namespace trunk_cup_test
 }  // namespace softinv::robots

@@ -13,6 +13,7 @@
 #include "core/errors.hpp"
 #include "solvers/qp.hpp"
 
+namespace qp_test {
 namespace {
 
 using Eigen::Index;
@@ -284,3 +285,4 @@ TEST(Qp, WrongSizesThrow) {
 }
 
 }  // namespace
+}  // namespace qp_test

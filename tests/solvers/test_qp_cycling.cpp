@@ -11,6 +11,7 @@
 #include "solvers/qpcc_piece.hpp"
 #include "solvers/random_qpcc.hpp"
 
+namespace qp_cycling_test {
 namespace {
 
 using softinv::qpcc::Index;
@@ -56,3 +57,4 @@ TEST(QpCycling, DegenerateInfeasiblePieceEndsBeforeTheCap) {
 }
 
 }  // namespace
+}  // namespace qp_cycling_test

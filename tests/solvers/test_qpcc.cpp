@@ -13,6 +13,7 @@
 #include "solvers/pivoting.hpp"
 #include "solvers/random_qpcc.hpp"
 
+namespace qpcc_test {
 namespace {
 
 using softinv::qpcc::Index;
@@ -148,7 +149,9 @@ TEST(Qpcc, WarmStartCutsQpIterations) {
 }
 
 }  // namespace
+}  // namespace qpcc_test
 
+namespace qpcc_test {
 namespace {
 
 /// Penetrating starts (negative free gaps) make the Gauss-Seidel piece infeasible more often: pivoting
@@ -185,3 +188,4 @@ TEST(Qpcc, InfeasibleFirstPieceIsRepairedOrReportedHonestly) {
 }
 
 }  // namespace
+}  // namespace qpcc_test

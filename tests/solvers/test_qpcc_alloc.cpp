@@ -27,6 +27,7 @@
 #define SOFTINV_COUNT_ALLOCATIONS 1
 #endif
 
+namespace qpcc_alloc_test {
 namespace {
 bool g_armed = false;
 std::int64_t g_allocations = 0;
@@ -34,6 +35,7 @@ std::int64_t g_allocations = 0;
   if (g_armed) ++g_allocations;
 }
 }  // namespace
+}  // namespace qpcc_alloc_test
 
 #if SOFTINV_COUNT_ALLOCATIONS
 extern "C" {
@@ -47,29 +49,30 @@ void* __libc_memalign(std::size_t alignment, std::size_t size);
 // NOLINTEND(bugprone-reserved-identifier,readability-identifier-naming)
 
 void* malloc(std::size_t size) {
-  count();
+  qpcc_alloc_test::count();
   return __libc_malloc(size);
 }
 void* calloc(std::size_t n, std::size_t size) {
-  count();
+  qpcc_alloc_test::count();
   return __libc_calloc(n, size);
 }
 void* realloc(void* p, std::size_t size) {
-  count();
+  qpcc_alloc_test::count();
   return __libc_realloc(p, size);
 }
 void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count();
+  qpcc_alloc_test::count();
   return __libc_memalign(alignment, size);
 }
 int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  count();
+  qpcc_alloc_test::count();
   *out = __libc_memalign(alignment, size);
   return *out ? 0 : 12;  // ENOMEM
 }
 }
 #endif
 
+namespace qpcc_alloc_test {
 namespace {
 
 using softinv::qpcc::Index;
@@ -111,3 +114,4 @@ TEST(QpccAllocation, WarmSolveOfAnUnchangedSizeAllocatesNothing) {
 }
 
 }  // namespace
+}  // namespace qpcc_alloc_test

@@ -14,6 +14,7 @@
 #include "solvers/pivoting.hpp"
 #include "solvers/random_qpcc.hpp"
 
+namespace qpcc_contact_energy_test {
 namespace {
 
 using softinv::qpcc::Index;
@@ -103,3 +104,4 @@ TEST(QpccContactEnergy, NegativeOrNonFiniteWeightIsRejected) {
 }
 
 }  // namespace
+}  // namespace qpcc_contact_energy_test

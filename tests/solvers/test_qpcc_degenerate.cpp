@@ -13,6 +13,7 @@
 #include "solvers/pivoting.hpp"
 #include "solvers/random_qpcc.hpp"
 
+namespace qpcc_degenerate_test {
 namespace {
 
 using softinv::qpcc::Index;
@@ -200,3 +201,4 @@ TEST(QpccDegenerate, BadInputNamesTheField) {
 }
 
 }  // namespace
+}  // namespace qpcc_degenerate_test

@@ -16,6 +16,7 @@
 #include "solvers/qpcc_json.hpp"
 #include "solvers/random_qpcc.hpp"
 
+namespace qpcc_json_test {
 namespace {
 
 using softinv::qpcc::Problem;
@@ -121,3 +122,4 @@ TEST(QpccJson, MalformedJsonIsAParseError) {
 }
 
 }  // namespace
+}  // namespace qpcc_json_test

@@ -8,6 +8,7 @@
 #include "solvers/pivoting.hpp"
 #include "solvers/qpcc_json.hpp"
 
+namespace qpcc_regression_test {
 namespace {
 
 using softinv::qpcc::Index;
@@ -49,3 +50,4 @@ TEST(QpccRegression, SphericalStep245FindsTheFeasibleModes) {
 }
 
 }  // namespace
+}  // namespace qpcc_regression_test

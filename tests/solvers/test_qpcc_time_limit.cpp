@@ -8,6 +8,7 @@
 #include "solvers/pivoting.hpp"
 #include "solvers/random_qpcc.hpp"
 
+namespace qpcc_time_limit_test {
 namespace {
 
 using softinv::qpcc::Problem;
@@ -65,3 +66,4 @@ TEST(QpccTimeLimit, SolvedProblemsAreUntouchedByTheDefaultBudget) {
 }
 
 }  // namespace
+}  // namespace qpcc_time_limit_test

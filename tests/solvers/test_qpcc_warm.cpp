@@ -11,6 +11,7 @@
 #include "solvers/pivoting.hpp"
 #include "solvers/random_qpcc.hpp"
 
+namespace qpcc_warm_test {
 namespace {
 
 using softinv::qpcc::Index;
@@ -78,3 +79,4 @@ TEST(QpccWarm, WarmStartNeverLosesWhatAColdSolveFinds) {
 }
 
 }  // namespace
+}  // namespace qpcc_warm_test
