@@ -19,7 +19,7 @@ namespace {
 
 constexpr double kRingYoung = 500.0;  // kPa
 constexpr double kRingPoisson = 0.3;
-constexpr double kRingMaxTargetShift = 5.0;   // mm per step (SoftRobots.Inverse maxShiftToTarget)
+constexpr double kRingMaxTargetShift = 5.0;    // mm per step (SoftRobots.Inverse maxShiftToTarget)
 constexpr double kSlopeContactDistance = 0.0;  // mm
 
 double radius_xy(const TetMesh& mesh, Index i) { return std::hypot(mesh.V(i, 0), mesh.V(i, 1)); }

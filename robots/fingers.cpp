@@ -15,9 +15,9 @@ namespace softinv::robots {
 
 namespace {
 
-constexpr double kBarYoung = 600.0;           // kPa
+constexpr double kBarYoung = 600.0;  // kPa
 constexpr double kBarPoisson = 0.45;
-constexpr double kFingertipContactDistance = 1.0;   // mm: "contact when closer than 1"
+constexpr double kFingertipContactDistance = 1.0;  // mm: "contact when closer than 1"
 constexpr double kAlarmDistance = 6.0;     // mm
 // ε, unscaled. The published 1e-3 goes with the reference's scaling (by the whole actuator-and-contact block
 // of W). Measured on the default scenario (generated bar; controlled points then on the axis): scaled by
@@ -34,7 +34,7 @@ constexpr double kFingersEnergyWeight = 3e-6;
 // The extra contacts are mostly inactive (3.0 sticking on average in all four).
 constexpr double kPatchDistance = 2.0;     // mm
 constexpr double kMinNormalForce = 20.0;   // mN (0.02 N)
-constexpr double kFingersMaxTargetShift = 5.0;    // mm per step
+constexpr double kFingersMaxTargetShift = 5.0;  // mm per step
 constexpr double kEffectorInset = 0.1;     // controlled points at 10 % of the length from each end
 
 /// The normal of the long face that faces +y most (+y itself for an axis-aligned box).

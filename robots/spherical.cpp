@@ -47,7 +47,8 @@ std::vector<Index> rest_on_a_face(TetMesh& mesh, const IcosahedralBodyParams& pa
     if (surface_triangle_normal(mesh, f).z() < surface_triangle_normal(mesh, lowest).z()) lowest = f;
   }
   const Eigen::Matrix3d R =
-      Eigen::Quaterniond::FromTwoVectors(surface_triangle_normal(mesh, lowest), -Vec3::UnitZ()).toRotationMatrix();
+      Eigen::Quaterniond::FromTwoVectors(surface_triangle_normal(mesh, lowest), -Vec3::UnitZ())
+          .toRotationMatrix();
   mesh.V = (mesh.V * R.transpose()).eval();
   Eigen::MatrixX3i F(static_cast<Index>(outer.size()), 3);
   for (Index i = 0; i < F.rows(); ++i) F.row(i) = mesh.surface.row(outer[static_cast<std::size_t>(i)]);

@@ -18,8 +18,8 @@ namespace softinv::robots {
 
 namespace {
 
-constexpr double kTrunkEnergyWeight = 0.1;     // published for the trunk
-constexpr double kTrunkMaxTargetShift = 5.0;   // mm per step
+constexpr double kTrunkEnergyWeight = 0.1;    // published for the trunk
+constexpr double kTrunkMaxTargetShift = 5.0;  // mm per step
 constexpr double kTipEmbedding = 1.0;     // mm: the tip point may lie this far outside the coarse mesh
 constexpr double kRadius = 20.0;          // mm: circle of the tip's target about the trunk's axis
 constexpr int kReachSteps = 60;

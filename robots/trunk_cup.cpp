@@ -138,7 +138,8 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
   std::vector<Index> controlled{nearest_node(cup.V, Vec3::Zero())};
   for (int k = 0; k < 3; ++k) {
     const double a = 2.0 * std::numbers::pi * k / 3.0;
-    controlled.push_back(nearest_node(cup.V, Vec3(params.outer_radius * std::cos(a), params.outer_radius * std::sin(a), params.height)));
+    controlled.push_back(nearest_node(
+        cup.V, Vec3(params.outer_radius * std::cos(a), params.outer_radius * std::sin(a), params.height)));
   }
   place_cup(cup, trunk);
   controlled_ = controlled;

@@ -21,7 +21,8 @@ namespace {
 
 constexpr double kWheelYoung = 500.0;  // kPa, as the circular robot
 constexpr double kWheelPoisson = 0.3;
-constexpr double kWheelEnergyWeight = 1e-3;   // QPInverseProblemSolver's default epsilon (the tutorial sets none)
+constexpr double kWheelEnergyWeight =
+    1e-3;  // QPInverseProblemSolver's default epsilon (the tutorial sets none)
 constexpr double kWheelMaxTargetShift = 5.0;  // mm per step
 constexpr double kFixedBand = 0.5;       // mm above the lowest node
 constexpr double kDrop = 4.0;            // mm
