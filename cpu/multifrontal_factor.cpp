@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/errors.hpp"
+#include "core/omp_team.hpp"
 #include "cpu/dense_blas.hpp"
 
 namespace softinv::cpu {
@@ -167,7 +168,7 @@ Index MultifrontalFactor::factorize(const double* values, cholmod_factor& L, cho
   x_ = static_cast<double*>(L.x);
   failed_column_.store(static_cast<int>(n_));
   error_ = nullptr;
-  if (omp_in_parallel() != 0 && omp_get_num_threads() > 1) {
+  if (in_parallel_team()) {
     factor_forest(true);  // tasks of the enclosing team
   } else if (omp_get_max_threads() > 1 && total_flops_ >= kTeamFlops) {
 #pragma omp parallel

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "core/errors.hpp"
+#include "core/omp_team.hpp"
 #include "cpu/dense_blas.hpp"
 
 namespace softinv::cpu {
@@ -123,7 +124,7 @@ namespace {
 /// done takes blocks of a larger body's product rather than waiting at the region's barrier.
 template <class F>
 void for_each_block(Index count, int num_threads, const F& f) {
-  if (num_threads > 1 && omp_in_parallel() != 0 && omp_get_num_threads() > 1) {
+  if (num_threads > 1 && in_parallel_team()) {
 #pragma omp taskloop grainsize(1)
     for (Index b = 0; b < count; ++b) f(b);
   } else {

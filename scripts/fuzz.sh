@@ -5,7 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-20}"
-cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
+generator=(); [ -f build-fuzz/CMakeCache.txt ] || generator=(-G Ninja)
+cmake -S . -B build-fuzz "${generator[@]}" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
   -DSOFTINV_CUDA=OFF -DSOFTINV_BUILD_TESTS=OFF -DSOFTINV_BUILD_FUZZ=ON >/dev/null
 targets=(fuzz_vtk_reader fuzz_msh_reader fuzz_stl_reader)
 cmake --build build-fuzz --target "${targets[@]}" -j"$(nproc)"

@@ -4,6 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git   # compilers and the build
+  ninja-build                            # the build tool the scripts configure (parallel across targets)
   libeigen3-dev                          # dense and sparse linear algebra (FEM, cpu-ref backend, QP)
   libsuitesparse-dev libmetis-dev        # CHOLMOD supernodal Cholesky with METIS ordering (cpu backend)
   libopenblas-dev                        # the BLAS under CHOLMOD and the SYRK of W
