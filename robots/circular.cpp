@@ -9,6 +9,7 @@
 #include "core/cable_actuator.hpp"
 #include "core/collision_surface.hpp"
 #include "core/errors.hpp"
+#include "core/mesh.hpp"
 #include "core/mesh_generation.hpp"
 #include "core/mesh_io.hpp"
 #include "robots/robot_catalog.hpp"
@@ -28,11 +29,6 @@ double max_radius(const TetMesh& mesh) {
   double r = 0.0;
   for (Index i = 0; i < mesh.num_nodes(); ++i) r = std::max(r, radius_xy(mesh, i));
   return r;
-}
-
-Vec3 barycentre(const Eigen::VectorXd& x) {
-  const Index n = x.size() / 3;
-  return x.reshaped(3, n).rowwise().mean();
 }
 
 /// The outer-surface node nearest (along the surface, mm) to angle `theta` and height `z`.
@@ -123,7 +119,7 @@ CircularRobot::CircularRobot(const RobotOptions& options, const CircularScenario
   auto body = std::make_unique<DeformableBody>(mesh, kRingYoung, kRingPoisson, ring_body_settings());
   const double slope = options.slope_deg * std::numbers::pi / 180.0;
   uphill_ = Vec3(std::cos(slope), std::sin(slope), 0.0);
-  rest_barycentre_ = barycentre(body->x);
+  rest_barycentre_ = mean_position(body->x);
 
   // The slope through the ring's lowest node (along its normal): the ring rests on it at gap 0.
   PlaneObstacle plane = tilted_plane(Vec3::Zero(), Vec3::UnitY(), Vec3::UnitZ(), slope);

@@ -193,10 +193,7 @@ Vec3 TrunkCupRobot::rotated(const Vec3& p, double pitch) const {
   return pivot_ + Eigen::AngleAxisd(-pitch, Vec3::UnitX()) * (p - pivot_);
 }
 
-Vec3 TrunkCupRobot::cup_barycentre() const {
-  const Eigen::VectorXd& x = scene_.deformables[1]->x;
-  return x.reshaped(3, x.size() / 3).rowwise().mean();
-}
+Vec3 TrunkCupRobot::cup_barycentre() const { return mean_position(scene_.deformables[1]->x); }
 
 Vec3 TrunkCupRobot::cup_axis() const {
   const Eigen::VectorXd& x = scene_.deformables[1]->x;
