@@ -49,14 +49,18 @@ Sequence sequence(std::uint64_t seed) {
 // feasible mode (32). The trunk-cup robot at --size 8 (564 contact variables) failed so at steps 3 and 6.
 TEST(QpccWarm, WarmStartNeverLosesWhatAColdSolveFinds) {
   const softinv::qpcc::PivotingSolver solver;
+  // No wall-time budget: the outcome must not depend on the machine's speed (under ASan + UBSan on a loaded
+  // 2-core Xeon, sequence 43's warm solve ran past the default 3 s and ended in Status::time_limit).
+  softinv::qpcc::Settings settings;
+  settings.max_time_ms = 0.0;
   int solved_cold = 0, restarts = 0;
   for (std::uint64_t seed = 0; seed < 60; ++seed) {
     const Sequence q = sequence(seed);
     softinv::qpcc::Workspace ws, fresh;
     Result previous, warm, cold;
-    solver.solve(q.first, {}, ws, previous);
-    solver.solve(q.second, {}, ws, warm);
-    solver.solve(q.second, {}, fresh, cold);
+    solver.solve(q.first, settings, ws, previous);
+    solver.solve(q.second, settings, ws, warm);
+    solver.solve(q.second, settings, fresh, cold);
     const std::string where = "sequence " + std::to_string(seed);
     EXPECT_EQ(cold.cold_restarts, 0) << where;
     if (usable(cold.status)) {
