@@ -141,7 +141,7 @@ void ActiveSet::prepare() {
     if (!zero_hessian_) {
       for (Index a = 0; a < nf; ++a) ws_.HF(a, b) = p_.H(ws_.free_vars[static_cast<std::size_t>(a)], jb);
     }
-    ws_.CT.row(b) = p_.C.col(jb).transpose();
+    if (m > 0) ws_.CT.row(b) = p_.C.col(jb).transpose();  // m = 0: CT has no storage (a null data pointer)
   }
   if (zero_hessian_) HF().setZero();
   if (p_.row_norms.size() == m) {

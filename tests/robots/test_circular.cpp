@@ -11,6 +11,7 @@
 #include "robots/circular.hpp"
 #include "robots/robot_catalog.hpp"
 #include "solvers/pivoting.hpp"
+#include "tests/sanitizer_build.hpp"
 
 namespace softinv::robots {
 namespace circular_test {
@@ -97,9 +98,7 @@ TEST(CircularRobot, ScenarioShiftIsPiecewiseLinear) {
 // kFinalTolerance of it in the plane (the target stops moving 30 steps before the end). 320 steps take
 // ~10 s in Release; under the sanitizers (~10× slower) the short variant below runs instead.
 TEST(CircularRobot, DefaultScenarioRollsUpTheSlopeAndReachesTheTarget) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsRollUphill covers the loop";
-#endif
+  if (softinv::testing::kAddressSanitizer) GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsRollUphill covers the loop";
   const auto robot = make_circular_robot({});
   const RunSummary run_summary = run(*robot, robot->default_steps());
   const auto& m = run_summary.measures;

@@ -15,6 +15,7 @@
 #include "robots/fingers.hpp"
 #include "robots/robot_catalog.hpp"
 #include "solvers/pivoting.hpp"
+#include "tests/sanitizer_build.hpp"
 
 namespace softinv::robots {
 namespace fingers_test {
@@ -126,9 +127,7 @@ double held_straight_error(const FingersScenario& sc) {
 // held straight (1.48 mm) and within kTrackingBar, every QPCC is solved, and the fingertips' contact patches
 // give Table II's contact variables.
 TEST(FingersRobot, DefaultScenarioHoldsAndBendsTheBar) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsHoldTheBar covers the loop";
-#endif
+  if (softinv::testing::kAddressSanitizer) GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsHoldTheBar covers the loop";
   const auto robot = make_fingers_robot({});
   const nlohmann::json m = run(*robot, robot->default_steps());
   EXPECT_FALSE(m["bar_dropped"].get<bool>()) << m.dump();
@@ -189,9 +188,7 @@ TEST(FingersRobot, FirstStepsHoldTheBar) {
 
 // The published bar.vtk (a 35 × 35 section turned by 45° about x): the same grasp holds it.
 TEST(FingersRobot, ReferenceMeshHoldsTheBar) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "full scenario skipped under AddressSanitizer";
-#endif
+  if (softinv::testing::kAddressSanitizer) GTEST_SKIP() << "full scenario skipped under AddressSanitizer";
   const std::filesystem::path bar = std::filesystem::path(SOFTINV_SHARED_DIR) / "meshes" / "bar.vtk";
   if (!std::filesystem::exists(bar)) GTEST_SKIP() << "reference mesh not found: " << bar;
   RobotOptions options;
