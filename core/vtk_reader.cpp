@@ -10,12 +10,12 @@
 #include <vector>
 
 #include "core/parse_cursor.hpp"
+#include "core/vtk_cell_type.hpp"
 
 namespace softinv {
 
 namespace {
 
-constexpr int kVtkTetra = 10;
 constexpr std::int64_t kMaxIndex = std::numeric_limits<int>::max();
 
 /// A legacy VTK data type: its size in binary files and whether it holds integers.
@@ -250,7 +250,7 @@ void read_cell_types(VtkStream& in, VtkContent& c) {
   for (std::size_t i = 0; i < types.size(); ++i) {
     types[i] = static_cast<int>(in.integer(int32, "cell type", 0, kMaxIndex));
     const int nodes = c.cell_offsets[i + 1] - c.cell_offsets[i];
-    if (types[i] == kVtkTetra && nodes != 4)
+    if (types[i] == kVtkTetraCellType && nodes != 4)
       t.fail("cell " + std::to_string(i) + ": a tetrahedron (type 10) needs 4 nodes, got " + std::to_string(nodes));
   }
   in.end();
@@ -345,7 +345,7 @@ TetMesh assemble(VtkContent& c, TextCursor& t) {
   std::vector<int> tets;
   const std::size_t num_cells = c.cells_seen ? c.cell_offsets.size() - 1 : 0;
   for (std::size_t i = 0; i < num_cells; ++i) {
-    if ((*c.cell_types)[i] != kVtkTetra) continue;
+    if ((*c.cell_types)[i] != kVtkTetraCellType) continue;
     for (int j = c.cell_offsets[i]; j < c.cell_offsets[i + 1]; ++j) {  // 4 nodes, checked with the types
       if (c.cell_nodes[j] >= num_points)
         t.fail("cell " + std::to_string(i) + ": node index " + std::to_string(c.cell_nodes[j]) +

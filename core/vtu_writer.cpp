@@ -9,12 +9,11 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/vtk_cell_type.hpp"
 
 namespace softinv {
 
 namespace {
-
-constexpr int kVtuTetraCellType = 10;
 
 void check_array(const VtuArray& a, Index rows, const char* where) {
   if (a.name.empty() || a.name.find_first_of("\"<>&") != std::string::npos)
@@ -62,7 +61,7 @@ void append_cells(std::string& out, const Eigen::MatrixX4i& T) {
   out += "        </DataArray>\n        <DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
   for (Index t = 0; t < T.rows(); ++t) out += std::to_string(4 * (t + 1)) + '\n';
   out += "        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (Index t = 0; t < T.rows(); ++t) out += std::to_string(kVtuTetraCellType) + '\n';
+  for (Index t = 0; t < T.rows(); ++t) out += std::to_string(kVtkTetraCellType) + '\n';
   out += "        </DataArray>\n      </Cells>\n";
 }
 

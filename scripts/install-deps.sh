@@ -14,7 +14,7 @@ packages=(
   nlohmann-json3-dev                     # JSON: QPCC dumps, summaries, tables
   libcli11-dev                           # the command line
   libgmsh-dev                            # tetrahedral meshing of the robots' shapes
-  clang libclang-rt-14-dev               # libFuzzer (the mesh-reader fuzz targets, run by the tests)
+  clang libclang-rt-14-dev               # libFuzzer (the mesh-reader fuzz targets) and the tests' ASan+UBSan build
 )
 missing=()
 for p in "${packages[@]}"; do
