@@ -126,7 +126,8 @@ namespace {
 template <class F>
 void for_each_block(Index count, int num_threads, const F& f) {
   if (num_threads > 1 && in_parallel_team()) {
-    // An unsigned counter: clang 14 compares a signed one with the taskloop's unsigned trip count (-Wsign-compare).
+    // An unsigned counter: clang 14 compares a signed one with the taskloop's unsigned trip count
+    // (-Wsign-compare).
     const auto n = static_cast<std::size_t>(count);
 #pragma omp taskloop grainsize(1)
     for (std::size_t b = 0; b < n; ++b) f(static_cast<Index>(b));

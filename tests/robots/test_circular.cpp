@@ -98,7 +98,8 @@ TEST(CircularRobot, ScenarioShiftIsPiecewiseLinear) {
 // kFinalTolerance of it in the plane (the target stops moving 30 steps before the end). 320 steps take
 // ~10 s in Release; under the sanitizers (~10× slower) the short variant below runs instead.
 TEST(CircularRobot, DefaultScenarioRollsUpTheSlopeAndReachesTheTarget) {
-  if (softinv::testing::kAddressSanitizer) GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsRollUphill covers the loop";
+  if (softinv::testing::kAddressSanitizer)
+    GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsRollUphill covers the loop";
   const auto robot = make_circular_robot({});
   const RunSummary run_summary = run(*robot, robot->default_steps());
   const auto& m = run_summary.measures;

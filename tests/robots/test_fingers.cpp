@@ -127,7 +127,8 @@ double held_straight_error(const FingersScenario& sc) {
 // held straight (1.48 mm) and within kTrackingBar, every QPCC is solved, and the fingertips' contact patches
 // give Table II's contact variables.
 TEST(FingersRobot, DefaultScenarioHoldsAndBendsTheBar) {
-  if (softinv::testing::kAddressSanitizer) GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsHoldTheBar covers the loop";
+  if (softinv::testing::kAddressSanitizer)
+    GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsHoldTheBar covers the loop";
   const auto robot = make_fingers_robot({});
   const nlohmann::json m = run(*robot, robot->default_steps());
   EXPECT_FALSE(m["bar_dropped"].get<bool>()) << m.dump();

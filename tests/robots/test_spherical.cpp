@@ -136,7 +136,9 @@ TEST(SphericalRobot, FirstStepsLeanTowardTheGoal) {
 // must be within kFinalTolerance of the goal: a body stuck on the first face, or rolled on to a third one,
 // is ≥ 12 mm from it.
 TEST(SphericalRobot, DefaultScenarioRollsOntoTheNextFace) {
-  if (softinv::testing::kAddressSanitizer) GTEST_SKIP() << "full scenario skipped under AddressSanitizer; FirstStepsLeanTowardTheGoal covers the loop";
+  if (softinv::testing::kAddressSanitizer)
+    GTEST_SKIP()
+        << "full scenario skipped under AddressSanitizer; FirstStepsLeanTowardTheGoal covers the loop";
   const auto robot = make_spherical_robot({});
   const double goal = dynamic_cast<const SphericalRobot&>(*robot).goal_distance();
   const nlohmann::json m = run(*robot, robot->default_steps());

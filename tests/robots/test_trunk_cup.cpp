@@ -109,7 +109,8 @@ TEST(TrunkCupRobot, HoldsTheCupWhileSettling) {
 
 // ~15 s in Release; under the sanitizers (~10× slower) the settle-only variant above runs instead.
 TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
-  if (softinv::testing::kAddressSanitizer) GTEST_SKIP() << "full scenario skipped under AddressSanitizer; HoldsTheCupWhileSettling covers the loop";
+  if (softinv::testing::kAddressSanitizer)
+    GTEST_SKIP() << "full scenario skipped under AddressSanitizer; HoldsTheCupWhileSettling covers the loop";
   const auto robot = make_trunk_cup_robot({});
   const nlohmann::json m = run(*robot, robot->default_steps());
   RecordProperty("measures", m.dump());
@@ -135,7 +136,8 @@ TEST(TrunkRobot, TipReachesTheCircle) {
 
 // ~4 s in Release: skipped under the sanitizers (TipReachesTheCircle covers the loop).
 TEST(TrunkRobot, TipFollowsTheCircle) {
-  if (softinv::testing::kAddressSanitizer) GTEST_SKIP() << "full scenario skipped under AddressSanitizer; TipReachesTheCircle covers the loop";
+  if (softinv::testing::kAddressSanitizer)
+    GTEST_SKIP() << "full scenario skipped under AddressSanitizer; TipReachesTheCircle covers the loop";
   // The circle (radius 20 mm about the axis) is reachable: the 8 cables bend the trunk sideways by far more.
   // Bar: 1 mm in the x–y plane, 5 % of the radius; measured 0.18 mm mean, 0.25 mm max.
   constexpr double kTipTolerance = 1.0;  // mm
