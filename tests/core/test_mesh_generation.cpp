@@ -18,15 +18,9 @@
 #include "core/errors.hpp"
 #include "core/mesh_generation.hpp"
 #include "core/mesh_io.hpp"
+#include "tests/sanitizer_build.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SOFTINV_TEST_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SOFTINV_TEST_ASAN 1
-#endif
-#endif
-#ifdef SOFTINV_TEST_ASAN
+#if SOFTINV_ADDRESS_SANITIZER
 /// gmsh 4.8 (Debian) leaks a few hundred bytes per surface mesh inside meshGFace (its own allocations,
 /// seen in LeakSanitizer stacks entirely within libgmsh.so); suppress leaks whose stack is in libgmsh only.
 extern "C" const char* __lsan_default_suppressions() { return "leak:libgmsh.so\n"; }

@@ -15,17 +15,7 @@
 
 #include "solvers/pivoting.hpp"
 #include "solvers/random_qpcc.hpp"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define SOFTINV_COUNT_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SOFTINV_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#ifndef SOFTINV_COUNT_ALLOCATIONS
-#define SOFTINV_COUNT_ALLOCATIONS 1
-#endif
+#include "tests/sanitizer_build.hpp"
 
 namespace qpcc_alloc_test {
 namespace {
@@ -37,7 +27,7 @@ std::int64_t g_allocations = 0;
 }  // namespace
 }  // namespace qpcc_alloc_test
 
-#if SOFTINV_COUNT_ALLOCATIONS
+#if !SOFTINV_ADDRESS_SANITIZER  // ASan owns malloc: no counting replacements there
 extern "C" {
 // glibc's own allocator entry points, which the counting replacements below forward to: reserved names by
 // design, hence the NOLINTs.
@@ -79,7 +69,7 @@ using softinv::qpcc::Index;
 using softinv::qpcc::Problem;
 
 TEST(QpccAllocation, WarmSolveOfAnUnchangedSizeAllocatesNothing) {
-  if (!SOFTINV_COUNT_ALLOCATIONS) GTEST_SKIP() << "AddressSanitizer owns malloc";
+  if (softinv::testing::kAddressSanitizer) GTEST_SKIP() << "AddressSanitizer owns malloc";
   {  // the counter itself works: an allocation while armed is seen
     void* (*volatile allocate)(std::size_t) = std::malloc;  // volatile: the call cannot be elided
     g_allocations = 0;
