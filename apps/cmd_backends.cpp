@@ -15,9 +15,9 @@ void run_backends() {
   std::string why;
   const bool gpu = gpu::device_available(&why);
   std::printf("GPU: %s\n", gpu ? gpu::device_description().c_str() : ("none (" + why + ")").c_str());
-  std::printf("%-12s %-9s %-7s %s\n", "backend", "compiled", "usable", "note");
+  std::printf("%-17s %-9s %-7s %s\n", "backend", "compiled", "usable", "note");
   for (const BackendInfo& b : list_backends())
-    std::printf("%-12s %-9s %-7s %s\n", b.name.c_str(), b.compiled ? "yes" : "no", b.usable ? "yes" : "no",
+    std::printf("%-17s %-9s %-7s %s\n", b.name.c_str(), b.compiled ? "yes" : "no", b.usable ? "yes" : "no",
                 b.note.c_str());
 }
 

@@ -221,7 +221,7 @@ void bench_step_checked(benchmark::State& state, const std::string& scene_name, 
 
 void register_all() {
   const BackendKind all[] = {BackendKind::CpuRef, BackendKind::Cpu, BackendKind::GpuSparse,
-                             BackendKind::GpuDense, BackendKind::GpuCudss};
+                             BackendKind::GpuDense, BackendKind::GpuCudss, BackendKind::GpuMultifrontal};
   for (const char* scene_name : {"TrunkAndCup", "TrunkAndCupMerged", "Box6k", "Box20k", "Box60k"}) {
     const bool large = std::string(scene_name) == "Box60k";
     const bool medium = std::string(scene_name) == "Box20k";

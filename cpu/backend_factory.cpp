@@ -17,12 +17,13 @@ namespace softinv {
 
 namespace {
 
-constexpr std::array<std::pair<BackendKind, std::string_view>, 6> kNames{{
+constexpr std::array<std::pair<BackendKind, std::string_view>, 7> kNames{{
     {BackendKind::CpuRef, "cpu-ref"},
     {BackendKind::Cpu, "cpu"},
     {BackendKind::GpuSparse, "gpu-sparse"},
     {BackendKind::GpuDense, "gpu-dense"},
     {BackendKind::GpuCudss, "gpu-cudss"},
+    {BackendKind::GpuMultifrontal, "gpu-multifrontal"},
     {BackendKind::Auto, "auto"},
 }};
 
@@ -80,6 +81,7 @@ std::unique_ptr<ComplianceBackend> make_backend(BackendKind kind, Index num_dofs
     case BackendKind::GpuSparse: return gpu::make_sparse_backend();
     case BackendKind::GpuDense: return gpu::make_dense_backend();
     case BackendKind::GpuCudss: return gpu::make_cudss_backend();
+    case BackendKind::GpuMultifrontal: return gpu::make_multifrontal_backend();
     case BackendKind::Auto: break;
   }
   const auto [chosen, why] = resolve_auto(num_dofs);
@@ -105,6 +107,8 @@ std::vector<BackendInfo> list_backends() {
       {"gpu-dense", gpu::compiled(), gpu_usable, gpu_note},
       {"gpu-cudss", gpu::cudss_compiled(), gpu_usable && gpu::cudss_compiled(),
        gpu::cudss_compiled() ? gpu_note : "cuDSS not found at configure time (SOFTINV_CUDSS)"},
+      {"gpu-multifrontal", gpu::compiled(), gpu_usable,
+       gpu_usable ? gpu_note + "; multifrontal Cholesky of our own on the device" : gpu_note},
       {"auto", true, true,
        std::string("picks ") +
            (auto_kind == BackendKind::Cpu ? "cpu: " + auto_why

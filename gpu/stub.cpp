@@ -26,6 +26,9 @@ std::string device_description() { return "none (built without CUDA)"; }
 
 std::unique_ptr<ComplianceBackend> make_sparse_backend() { not_compiled("gpu-sparse"); }
 std::unique_ptr<ComplianceBackend> make_dense_backend() { not_compiled("gpu-dense"); }
+std::unique_ptr<ComplianceBackend> make_multifrontal_backend(const MultifrontalOptions& /*options*/) {
+  not_compiled("gpu-multifrontal");
+}
 bool cudss_compiled() { return false; }
 std::unique_ptr<ComplianceBackend> make_cudss_backend(const CudssOptions& /*options*/) {
   throw NotCompiledError(

@@ -1,10 +1,11 @@
 /// @file test_gpu_backends.cpp
-/// gpu-sparse, gpu-dense and (when built with cuDSS) gpu-cudss against cpu-ref, W's invariants, factor reuse, and bad input. Every test that
+/// gpu-sparse, gpu-dense, gpu-multifrontal and (when built with cuDSS) gpu-cudss against cpu-ref, W's invariants, factor reuse, and bad input. Every test that
 /// needs a device skips where none is found (this is the case in CI); the no-device path is tested there.
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -41,24 +42,27 @@ std::unique_ptr<ComplianceBackend> make_gpu(BackendKind kind) {
   switch (kind) {
     case BackendKind::GpuSparse: return gpu::make_sparse_backend();
     case BackendKind::GpuCudss: return gpu::make_cudss_backend();
+    case BackendKind::GpuMultifrontal: return gpu::make_multifrontal_backend();
     default: return gpu::make_dense_backend();
   }
 }
 
 /// The GPU backends of this build: gpu-cudss only where cuDSS was found at configure time.
 std::vector<BackendKind> gpu_kinds() {
-  std::vector<BackendKind> kinds{BackendKind::GpuSparse, BackendKind::GpuDense};
+  std::vector<BackendKind> kinds{BackendKind::GpuSparse, BackendKind::GpuDense, BackendKind::GpuMultifrontal};
   if (gpu::cudss_compiled()) kinds.push_back(BackendKind::GpuCudss);
   return kinds;
 }
 
-/// The test bodies: the shared meshes found, and two generated boxes.
+/// The test bodies: the shared meshes found, and three generated boxes (the last one's top front has 450
+/// rows: gpu-multifrontal factorises it with cuSOLVER and cuBLAS, not in shared memory).
 std::vector<Body> bodies() {
   std::vector<Body> all;
   for (const char* name : {"trunk", "wheel", "bar"})
     if (auto body = shared_body(name)) all.push_back(std::move(*body));
   all.push_back(box_body(8, 3, 3, 5.0));
   all.push_back(box_body(12, 5, 4, 4.0));
+  all.push_back(box_body(20, 6, 6, 3.0));
   return all;
 }
 
@@ -66,7 +70,7 @@ SparseRowMatrix rows_for(const Body& body, Index m, std::uint64_t seed) {
   return random_rows(body.mesh, m, seed, body.fixed);
 }
 
-void expect_equivalent_to_reference(BackendKind kind) {
+void expect_equivalent_to_reference(const std::function<std::unique_ptr<ComplianceBackend>()>& make) {
   const std::vector<Body> all = bodies();
   ASSERT_GE(all.size(), 2U);
   std::uint64_t seed = 11;
@@ -74,7 +78,7 @@ void expect_equivalent_to_reference(BackendKind kind) {
     SCOPED_TRACE(body.name + ", " + std::to_string(body.A.rows()) + " DoFs");
     const SparseRowMatrix H = rows_for(body, kRows, ++seed);
     auto reference = make_backend(BackendKind::CpuRef);
-    auto backend = make_gpu(kind);
+    auto backend = make();
     reference->analyze(body.A);
     backend->analyze(body.A);
     const Result expected = run_step(*reference, body.A, H, static_cast<unsigned>(seed));
@@ -85,6 +89,10 @@ void expect_equivalent_to_reference(BackendKind kind) {
     EXPECT_LT(relative_error(got.free_motion, expected.free_motion), kEquivalenceTol);
     EXPECT_LT(relative_error(got.correction, expected.correction), kEquivalenceTol);
   }
+}
+
+void expect_equivalent_to_reference(BackendKind kind) {
+  expect_equivalent_to_reference([kind] { return make_gpu(kind); });
 }
 
 TEST(GpuBackends, SparseIsEquivalentToReference) {
@@ -101,6 +109,35 @@ TEST(GpuBackends, CudssIsEquivalentToReference) {
   SOFTINV_SKIP_WITHOUT_DEVICE();
   if (!gpu::cudss_compiled()) GTEST_SKIP() << "built without cuDSS (SOFTINV_CUDSS)";
   expect_equivalent_to_reference(BackendKind::GpuCudss);
+}
+
+TEST(GpuBackends, MultifrontalIsEquivalentToReference) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  expect_equivalent_to_reference(BackendKind::GpuMultifrontal);
+}
+
+/// Fronts above 24 rows go to cuSOLVER potrf and cuBLAS trsm / gemm / syrk: most of every body's fronts.
+TEST(GpuBackends, MultifrontalLibraryPathIsEquivalentToReference) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  gpu::MultifrontalOptions options;
+  options.small_front_rows = 24;
+  expect_equivalent_to_reference([options] { return gpu::make_multifrontal_backend(options); });
+}
+
+TEST(GpuBackends, MultifrontalOptionsOutOfRangeAreRefused) {
+  if (!gpu::compiled()) GTEST_SKIP() << "built without CUDA: the stub refuses every option set alike";
+  gpu::MultifrontalOptions negative;
+  negative.small_front_rows = -1;
+  EXPECT_THROW(gpu::make_multifrontal_backend(negative), InvalidArgument);  // checked before the device
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  gpu::MultifrontalOptions too_large;
+  too_large.small_front_rows = 100000;  // no block's shared memory holds 100,000 rows
+  try {
+    gpu::make_multifrontal_backend(too_large);
+    ADD_FAILURE() << "small_front_rows 100000 was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("got 100000"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GpuBackends, ComplianceIsSymmetricPositiveSemidefinite) {
@@ -215,6 +252,7 @@ TEST(GpuBackends, DeviceQueriesAgree) {
     EXPECT_THROW(gpu::make_dense_backend(), NotCompiledError);
     EXPECT_FALSE(gpu::cudss_compiled());
     EXPECT_THROW(gpu::make_cudss_backend(), NotCompiledError);
+    EXPECT_THROW(gpu::make_multifrontal_backend(), NotCompiledError);
     return;
   }
   const bool available = gpu::device_available(&why);
@@ -225,6 +263,7 @@ TEST(GpuBackends, DeviceQueriesAgree) {
     EXPECT_FALSE(why.empty());
     EXPECT_THROW(gpu::make_sparse_backend(), NoDeviceError);
     EXPECT_THROW(gpu::make_dense_backend(), NoDeviceError);
+    EXPECT_THROW(gpu::make_multifrontal_backend(), NoDeviceError);
   }
   if (!gpu::cudss_compiled()) {
     EXPECT_THROW(gpu::make_cudss_backend(), NotCompiledError);

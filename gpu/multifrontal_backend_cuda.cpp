@@ -1,0 +1,304 @@
+/// @file multifrontal_backend_cuda.cpp
+/// gpu-multifrontal: a sparse Cholesky factorisation of our own on the device, without cuDSS. The symbolic
+/// analysis is CHOLMOD's, on the host, once per pattern (multifrontal_plan.hpp). Each step the fronts are
+/// factorised level by level, leaves first: the small ones of a level in one launch, one block each in shared
+/// memory (multifrontal_kernels.hpp); the large ones by one assembly launch and cuSOLVER potrf, cuBLAS trsm
+/// and syrk each. Z = L⁻¹ P Hᵀ by the same levels (the small fronts' blocks, cuBLAS trsm and gemm for the
+/// large ones), W = Zᵀ Z by one SYRK. Only A's values, H, W and the vectors cross the bus.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/compliance_backend.hpp"
+#include "core/errors.hpp"
+#include "core/gpu_backends.hpp"
+#include "gpu/backend_support.hpp"
+#include "gpu/kernels.hpp"
+#include "gpu/multifrontal_kernels.hpp"
+#include "gpu/multifrontal_plan.hpp"
+
+namespace softinv::gpu {
+
+namespace {
+
+constexpr const char* kName = "gpu-multifrontal";
+
+/// One level of the plan: its fronts in `level_fronts_` from `begin`, the small ones first.
+struct Level {
+  int begin = 0;
+  int small_count = 0;
+  int count = 0;
+  int max_small_rows = 0;
+  int max_small_cols = 0;
+  int max_cols = 0;
+  std::vector<std::int32_t> large;  ///< the large fronts
+};
+
+template <typename T>
+void upload_vector(DeviceBuffer<T>& dst, const std::vector<T>& src, cudaStream_t stream) {
+  dst.reserve(std::max<std::size_t>(src.size(), 1));  // a valid pointer for the kernels, even when empty
+  if (!src.empty()) dst.upload(src.data(), src.size(), stream);
+}
+
+class MultifrontalBackend final : public ComplianceBackend {
+ public:
+  explicit MultifrontalBackend(const MultifrontalOptions& options) {
+    const int device_rows = prepare_multifrontal_kernels();
+    if (options.small_front_rows < 0 || options.small_front_rows > device_rows)
+      throw InvalidArgument(std::string(kName) + ": MultifrontalOptions::small_front_rows: expected 0.." +
+                            std::to_string(device_rows) + " on this device, got " +
+                            std::to_string(options.small_front_rows));
+    small_rows_ = options.small_front_rows > 0 ? options.small_front_rows : device_rows;
+  }
+
+  [[nodiscard]] std::string name() const override { return kName; }
+  void analyze(const SparseMatrix& A) override;
+  void factorize(const SparseMatrix& A) override;
+  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  void compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) override;
+  void correct(const SparseRowMatrix& H, const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) override {
+    timings_.correct_ms = correct_by_solve(*this, n_, H, lambda, dx, kName);
+  }
+
+ private:
+  void build_levels();
+  void factor_large_front(std::int32_t s, int info_index);
+  void check_pivots();
+  void forward(double* Z, int m);  // Z ← L⁻¹ Z, Z n × m on the device
+  void backward(double* x);        // x ← L⁻ᵀ x
+  [[nodiscard]] MultifrontalTables tables() const {
+    return {fronts_.data(), row_index_.data(), entry_source_.data(), entry_target_.data(), children_.data(),
+            parent_rows_.data()};
+  }
+  void require_factor(const char* call) const {
+    if (!factorized_)
+      throw InvalidArgument(std::string(kName) + ": expected factorize() before " + call + "(), got none");
+  }
+
+  GpuContext ctx_;
+  int small_rows_ = 0;
+  MultifrontalPlan plan_;
+  std::vector<Level> levels_;
+  int large_count_ = 0;
+  int max_large_below_ = 0;
+  Index n_ = 0;
+  Index nnz_A_ = 0;
+  bool factorized_ = false;
+  DeviceBuffer<MultifrontalFront> fronts_;
+  DeviceBuffer<std::int32_t> row_index_, entry_source_, entry_target_, children_, parent_rows_, level_fronts_;
+  DeviceBuffer<std::int32_t> perm_inv_;
+  DeviceBuffer<double> A_, L_, U_, work_, T_, Z_, vec_, W_device_;
+  DeviceBuffer<int> info_;  // [0]: the first failed column of the small fronts; [1 + k]: large front k's potrf
+  PinnedBuffer<int> info_host_;
+  PinnedBuffer<double> vec_host_, W_host_;
+  DeviceCsr H_;
+};
+
+void MultifrontalBackend::build_levels() {
+  levels_.clear();
+  large_count_ = 0;
+  max_large_below_ = 0;
+  std::vector<std::int32_t> all;
+  for (const std::vector<std::int32_t>& fronts : plan_.levels) {
+    Level level;
+    level.begin = static_cast<int>(all.size());
+    for (const std::int32_t s : fronts) {
+      const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(s)];
+      level.max_cols = std::max(level.max_cols, f.cols);
+      if (f.rows > small_rows_) {
+        level.large.push_back(s);
+        max_large_below_ = std::max(max_large_below_, f.rows - f.cols);
+        continue;
+      }
+      all.push_back(s);
+      level.max_small_rows = std::max(level.max_small_rows, f.rows);
+      level.max_small_cols = std::max(level.max_small_cols, f.cols);
+    }
+    level.small_count = static_cast<int>(all.size()) - level.begin;
+    all.insert(all.end(), level.large.begin(), level.large.end());
+    level.count = static_cast<int>(all.size()) - level.begin;
+    large_count_ += static_cast<int>(level.large.size());
+    levels_.push_back(std::move(level));
+  }
+  upload_vector(level_fronts_, all, ctx_.stream());
+}
+
+void MultifrontalBackend::analyze(const SparseMatrix& A) {
+  const auto start = std::chrono::steady_clock::now();
+  check_system_matrix(A, kName);
+  n_ = 0;
+  factorized_ = false;
+  plan_ = make_multifrontal_plan(A);
+  const cudaStream_t s = ctx_.stream();
+  upload_vector(fronts_, plan_.fronts, s);
+  upload_vector(row_index_, plan_.row_index, s);
+  upload_vector(entry_source_, plan_.entry_source, s);
+  upload_vector(entry_target_, plan_.entry_target, s);
+  upload_vector(children_, plan_.children, s);
+  upload_vector(parent_rows_, plan_.parent_rows, s);
+  upload_vector(perm_inv_, plan_.perm_inv, s);
+  build_levels();
+  L_.reserve(static_cast<std::size_t>(plan_.factor_size));
+  U_.reserve(static_cast<std::size_t>(std::max<std::int64_t>(plan_.update_size, 1)));
+  A_.reserve(static_cast<std::size_t>(A.nonZeros()));
+  info_.reserve(static_cast<std::size_t>(1 + large_count_));
+  info_host_.reserve(static_cast<std::size_t>(1 + large_count_));
+  vec_.reserve(static_cast<std::size_t>(A.rows()));
+  vec_host_.reserve(static_cast<std::size_t>(A.rows()));
+  int lwork = 1;
+  for (const Level& level : levels_)
+    for (const std::int32_t k : level.large) {
+      const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(k)];
+      int w = 0;
+      SOFTINV_GPU_CHECK(cusolverDnDpotrf_bufferSize(ctx_.cusolver(), CUBLAS_FILL_MODE_LOWER, f.cols, L_.data(),
+                                                    f.rows, &w));
+      lwork = std::max(lwork, w);
+    }
+  work_.reserve(static_cast<std::size_t>(lwork));
+  ctx_.synchronize();  // the host vectors must outlive their copies
+  n_ = A.rows();
+  nnz_A_ = A.nonZeros();
+  timings_.analyze_ms = elapsed_ms(start);
+}
+
+void MultifrontalBackend::factor_large_front(std::int32_t s, int info_index) {
+  const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(s)];
+  const cudaStream_t stream = ctx_.stream();
+  const int R = f.rows;
+  const int C = f.cols;
+  const int B = R - C;
+  double* Lf = L_.data() + f.x_offset;
+  double* Uf = U_.data() + f.u_offset;
+  SOFTINV_GPU_CHECK(cudaMemsetAsync(Lf, 0, sizeof(double) * static_cast<std::size_t>(R) * C, stream));
+  if (B > 0) SOFTINV_GPU_CHECK(cudaMemsetAsync(Uf, 0, sizeof(double) * static_cast<std::size_t>(B) * B, stream));
+  assemble_front(tables(), s, f, A_.data(), L_.data(), U_.data(), stream);
+  SOFTINV_GPU_CHECK(cusolverDnDpotrf(ctx_.cusolver(), CUBLAS_FILL_MODE_LOWER, C, Lf, R, work_.data(),
+                                     static_cast<int>(work_.capacity()), info_.data() + info_index));
+  if (B == 0) return;
+  const double one = 1.0;
+  const double minus_one = -1.0;
+  SOFTINV_GPU_CHECK(cublasDtrsm(ctx_.cublas(), CUBLAS_SIDE_RIGHT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_T,
+                                CUBLAS_DIAG_NON_UNIT, B, C, &one, Lf, R, Lf + C, R));
+  SOFTINV_GPU_CHECK(cublasDsyrk(ctx_.cublas(), CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N, B, C, &minus_one, Lf + C, R,
+                                &one, Uf, B));
+}
+
+void MultifrontalBackend::factorize(const SparseMatrix& A) {
+  const auto start = std::chrono::steady_clock::now();
+  check_same_pattern(A, n_, nnz_A_, kName);
+  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kName);
+  factorized_ = false;
+  const cudaStream_t s = ctx_.stream();
+  A_.upload(A.valuePtr(), static_cast<std::size_t>(A.nonZeros()), s);
+  info_host_.data()[0] = static_cast<int>(n_);
+  SOFTINV_GPU_CHECK(cudaMemcpyAsync(info_.data(), info_host_.data(), sizeof(int), cudaMemcpyHostToDevice, s));
+  int info_index = 1;
+  for (const Level& level : levels_) {
+    factor_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count, level.max_small_rows,
+                        A_.data(), L_.data(), U_.data(), info_.data(), s);
+    for (const std::int32_t k : level.large) factor_large_front(k, info_index++);
+  }
+  check_pivots();
+  factorized_ = true;
+  timings_.factorize_ms = elapsed_ms(start);
+}
+
+void MultifrontalBackend::check_pivots() {
+  const auto count = static_cast<std::size_t>(1 + large_count_);
+  SOFTINV_GPU_CHECK(cudaMemcpyAsync(info_host_.data(), info_.data(), sizeof(int) * count, cudaMemcpyDeviceToHost,
+                                    ctx_.stream()));
+  ctx_.synchronize();
+  Index failed = info_host_.data()[0];
+  int k = 1;
+  for (const Level& level : levels_)
+    for (const std::int32_t s : level.large) {
+      const int info = info_host_.data()[k++];
+      if (info < 0)
+        throw NumericalError(std::string(kName) + ": cuSOLVER potrf rejected argument " + std::to_string(-info));
+      if (info > 0) failed = std::min<Index>(failed, plan_.fronts[static_cast<std::size_t>(s)].first_col + info - 1);
+    }
+  if (failed < n_)
+    throw NumericalError(std::string(kName) + ": the system matrix is not positive definite (pivot of DoF " +
+                         std::to_string(plan_.perm[static_cast<std::size_t>(failed)]) + ")");
+}
+
+void MultifrontalBackend::forward(double* Z, int m) {
+  const cudaStream_t s = ctx_.stream();
+  const auto ld = static_cast<std::int64_t>(n_);
+  T_.reserve(static_cast<std::size_t>(std::max(max_large_below_, 1)) * static_cast<std::size_t>(m));
+  const double one = 1.0;
+  const double zero = 0.0;
+  for (const Level& level : levels_) {
+    forward_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count, level.max_small_cols,
+                         L_.data(), Z, ld, m, s);
+    for (const std::int32_t k : level.large) {
+      const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(k)];
+      const double* Lf = L_.data() + f.x_offset;
+      const int B = f.rows - f.cols;
+      SOFTINV_GPU_CHECK(cublasDtrsm(ctx_.cublas(), CUBLAS_SIDE_LEFT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N,
+                                    CUBLAS_DIAG_NON_UNIT, f.cols, m, &one, Lf, f.rows, Z + f.first_col,
+                                    static_cast<int>(ld)));
+      if (B == 0) continue;
+      SOFTINV_GPU_CHECK(cublasDgemm(ctx_.cublas(), CUBLAS_OP_N, CUBLAS_OP_N, B, m, f.cols, &one, Lf + f.cols,
+                                    f.rows, Z + f.first_col, static_cast<int>(ld), &zero, T_.data(), B));
+      subtract_rows(row_index_.data() + f.row_offset + f.cols, T_.data(), B, m, Z, ld, s);
+    }
+  }
+}
+
+void MultifrontalBackend::backward(double* x) {
+  for (auto it = levels_.rbegin(); it != levels_.rend(); ++it)
+    backward_fronts(tables(), level_fronts_.data() + it->begin, it->count, it->max_cols, L_.data(), x,
+                    ctx_.stream());
+}
+
+void MultifrontalBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  const auto start = std::chrono::steady_clock::now();
+  require_factor("solve");
+  check_size("a right-hand side", b.size(), n_, kName);
+  double* staged = vec_host_.data();
+  for (Index i = 0; i < n_; ++i) staged[i] = b[plan_.perm[static_cast<std::size_t>(i)]];  // P b
+  const auto bytes = sizeof(double) * static_cast<std::size_t>(n_);
+  SOFTINV_GPU_CHECK(cudaMemcpyAsync(vec_.data(), staged, bytes, cudaMemcpyHostToDevice, ctx_.stream()));
+  forward(vec_.data(), 1);
+  backward(vec_.data());
+  SOFTINV_GPU_CHECK(cudaMemcpyAsync(staged, vec_.data(), bytes, cudaMemcpyDeviceToHost, ctx_.stream()));
+  ctx_.synchronize();
+  x.resize(n_);
+  for (Index i = 0; i < n_; ++i) x[plan_.perm[static_cast<std::size_t>(i)]] = staged[i];  // Pᵀ
+  timings_.solve_ms = elapsed_ms(start);
+}
+
+void MultifrontalBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& W) {
+  const auto start = std::chrono::steady_clock::now();
+  require_factor("compliance");
+  check_size("a Jacobian with a number of columns", H.cols(), n_, kName);
+  const Index m = H.rows();
+  if (m == 0) {
+    W.resize(0, 0);
+    return;
+  }
+  const auto count = static_cast<std::size_t>(n_) * static_cast<std::size_t>(m);
+  Z_.reserve(count);
+  H_.upload(H, ctx_.stream());
+  SOFTINV_GPU_CHECK(cudaMemsetAsync(Z_.data(), 0, sizeof(double) * count, ctx_.stream()));
+  scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), perm_inv_.data(), Z_.data(), n_,
+                          ctx_.stream());  // Z = P Hᵀ
+  forward(Z_.data(), static_cast<int>(m));  // Z = L⁻¹ P Hᵀ
+  syrk_to_host(ctx_, Z_.data(), n_, m, n_, W_device_, W_host_, W);
+  timings_.compliance_ms = elapsed_ms(start);
+}
+
+}  // namespace
+
+std::unique_ptr<ComplianceBackend> make_multifrontal_backend(const MultifrontalOptions& options) {
+  if (options.small_front_rows < 0)  // before any device call
+    throw InvalidArgument(std::string(kName) + ": MultifrontalOptions::small_front_rows: expected 0 or more, got " +
+                          std::to_string(options.small_front_rows));
+  return std::make_unique<MultifrontalBackend>(options);
+}
+
+}  // namespace softinv::gpu

@@ -1,0 +1,54 @@
+#pragma once
+/// @file multifrontal_kernels.hpp
+/// gpu-multifrontal's kernels (multifrontal_kernels.cu). "Small" fronts, whose rows × rows lower triangle
+/// fits one block's shared memory, are assembled, factorised and written back by one block each, a whole
+/// level of them in one launch. Larger fronts are assembled by assemble_front (atomic adds, one launch) and
+/// factorised by cuSOLVER potrf and cuBLAS trsm / syrk from the backend. Every launch is on `stream` and
+/// checks its launch. The sequential reference of each is in multifrontal_plan.hpp.
+
+#include <cstdint>
+
+#include <cuda_runtime.h>
+
+#include "gpu/multifrontal_front.hpp"
+
+namespace softinv::gpu {
+
+/// Columns of the right-hand sides one block of forward_small_fronts handles.
+constexpr int kForwardChunk = 16;
+
+/// The largest front (rows) that factor_small_fronts takes on this device, and sets the kernels'
+/// shared-memory limits to the device's maximum. Throws CudaError.
+int prepare_multifrontal_kernels();
+
+/// Shared memory, bytes, that factor_small_fronts uses for a front of `rows` rows.
+std::size_t small_front_bytes(int rows);
+
+/// Factorises the fronts front_list[0 .. count): for each, zero, gather A's entries and the children's
+/// update matrices, Cholesky of its columns, Schur complement of its rows below; writes its block of L and
+/// its update matrix. On a pivot that is not positive, atomicMin(failed_column, the front's column).
+/// @param[in] max_rows  the largest front in the list (sets the shared memory)
+void factor_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_rows,
+                         const double* A, double* L, double* U, int* failed_column, cudaStream_t stream);
+
+/// Adds A's entries and the children's update matrices into front `front` (whose host copy is `f`), whose
+/// block of L and update matrix are zero.
+void assemble_front(const MultifrontalTables& t, std::int32_t front, const MultifrontalFront& f,
+                    const double* A, double* L, double* U, cudaStream_t stream);
+
+/// Z ← L⁻¹ Z restricted to the fronts of the list: their diagonal blocks solved, the rows below updated
+/// (atomic adds: fronts of one level may update the same rows).
+/// @param[in,out] Z  (n × m, column-major, leading dimension ldz)
+void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,
+                          const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream);
+
+/// Z[rows[k], c] −= T[k + c · below] for k < below, c < m (a large front's update, T = L₂₁ X).
+void subtract_rows(const std::int32_t* rows, const double* T, int below, int m, double* Z, std::int64_t ldz,
+                   cudaStream_t stream);
+
+/// x ← L⁻ᵀ x restricted to the fronts of the list (one vector): each front's columns from its rows below
+/// (already final), then its diagonal block.
+void backward_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,
+                     const double* L, double* x, cudaStream_t stream);
+
+}  // namespace softinv::gpu
