@@ -17,7 +17,8 @@
 /// cpu-ref to 1e-9): a relative error above 1e-8 stops the benchmark with an error instead of a time.
 /// `Cudss/<scene>/<options>` benchmarks time gpu-cudss under each of a few CudssOptions (cuDSS's reordering,
 /// factorisation and solve algorithms, superpanels, hybrid execution, the host-side gather of A's values),
-/// the tuning experiment behind its defaults; they also report the analysis time.
+/// the tuning experiment behind its defaults; they also report the analysis time. `Multifrontal/<scene>/
+/// small_front_rows:N` time gpu-multifrontal with only the fronts of at most N rows in shared memory.
 /// Run: bench_gpu_compliance --benchmark_format=json --benchmark_out=gpu.json
 
 #include <benchmark/benchmark.h>
@@ -290,12 +291,36 @@ void register_cudss_variants() {
   }
 }
 
+/// gpu-multifrontal with fewer fronts in shared memory (the rest through cuSOLVER and cuBLAS): where the
+/// split between the two paths pays.
+void register_multifrontal_variants() {
+  for (const char* scene_name : {"TrunkAndCup", "Box6k", "Box20k", "Box60k"}) {
+    const bool large = std::string(scene_name) == "Box60k" || std::string(scene_name) == "Box20k";
+    for (const int rows : {32, 128}) {
+      const std::string name = std::string("Multifrontal/") + scene_name + "/small_front_rows:" + std::to_string(rows);
+      softinv::gpu::MultifrontalOptions options;
+      options.small_front_rows = rows;
+      const BackendMaker make = [options](Index /*dofs*/) { return softinv::gpu::make_multifrontal_backend(options); };
+      auto* b = benchmark::RegisterBenchmark(name.c_str(), [scene_name, make](benchmark::State& state) {
+        bench_step(state, scene_name, BackendKind::GpuMultifrontal, make, false);
+      });
+      b->Unit(benchmark::kMillisecond)->UseRealTime();
+      if (large) {
+        b->Iterations(10);
+      } else {
+        b->MinTime(0.3);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   register_all();
   register_cudss_variants();
+  register_multifrontal_variants();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include "core/gpu_backends.hpp"
 #include "gpu/backend_support.hpp"
 #include "gpu/kernels.hpp"
+#include "gpu/launch_graph.hpp"
 #include "gpu/multifrontal_kernels.hpp"
 #include "gpu/multifrontal_plan.hpp"
 
@@ -25,6 +28,11 @@ namespace softinv::gpu {
 namespace {
 
 constexpr const char* kName = "gpu-multifrontal";
+/// Columns of Z and of the large fronts' update buffer are reserved in multiples of this, so that their
+/// device pointers, which the captured graphs hold, change only when W's row count crosses a multiple.
+constexpr Index kColumnReserve = 64;
+/// At most this many forward-solve graphs (one per row count m) are kept; past it they are all dropped.
+constexpr std::size_t kMaxForwardGraphs = 32;
 
 /// One level of the plan: its fronts in `level_fronts_` from `begin`, the small ones first.
 struct Level {
@@ -65,10 +73,17 @@ class MultifrontalBackend final : public ComplianceBackend {
 
  private:
   void build_levels();
+  void record_factor();  // the factorisation's launches, as one graph
   void factor_large_front(std::int32_t s, int info_index);
   void check_pivots();
+  void reserve_columns(Index m);   // Z_ and T_ for m columns; drops the forward graphs if they move
   void forward(double* Z, int m);  // Z ← L⁻¹ Z, Z n × m on the device
   void backward(double* x);        // x ← L⁻ᵀ x
+  void reset_graphs() {
+    factor_graph_.reset();
+    solve_graph_.reset();
+    forward_graphs_.clear();
+  }
   [[nodiscard]] MultifrontalTables tables() const {
     return {fronts_.data(), row_index_.data(), entry_source_.data(), entry_target_.data(), children_.data(),
             parent_rows_.data()};
@@ -95,6 +110,9 @@ class MultifrontalBackend final : public ComplianceBackend {
   PinnedBuffer<int> info_host_;
   PinnedBuffer<double> vec_host_, W_host_;
   DeviceCsr H_;
+  LaunchGraph factor_graph_, solve_graph_;
+  std::map<int, std::unique_ptr<LaunchGraph>> forward_graphs_;  // by row count m
+  Index reserved_columns_ = 0;
 };
 
 void MultifrontalBackend::build_levels() {
@@ -131,6 +149,8 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
   check_system_matrix(A, kName);
   n_ = 0;
   factorized_ = false;
+  reset_graphs();
+  reserved_columns_ = 0;
   plan_ = make_multifrontal_plan(A);
   const cudaStream_t s = ctx_.stream();
   upload_vector(fronts_, plan_.fronts, s);
@@ -148,6 +168,8 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
   info_host_.reserve(static_cast<std::size_t>(1 + large_count_));
   vec_.reserve(static_cast<std::size_t>(A.rows()));
   vec_host_.reserve(static_cast<std::size_t>(A.rows()));
+  n_ = A.rows();
+  reserve_columns(1);
   int lwork = 1;
   for (const Level& level : levels_)
     for (const std::int32_t k : level.large) {
@@ -159,7 +181,6 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
     }
   work_.reserve(static_cast<std::size_t>(lwork));
   ctx_.synchronize();  // the host vectors must outlive their copies
-  n_ = A.rows();
   nnz_A_ = A.nonZeros();
   timings_.analyze_ms = elapsed_ms(start);
 }
@@ -195,15 +216,19 @@ void MultifrontalBackend::factorize(const SparseMatrix& A) {
   A_.upload(A.valuePtr(), static_cast<std::size_t>(A.nonZeros()), s);
   info_host_.data()[0] = static_cast<int>(n_);
   SOFTINV_GPU_CHECK(cudaMemcpyAsync(info_.data(), info_host_.data(), sizeof(int), cudaMemcpyHostToDevice, s));
-  int info_index = 1;
-  for (const Level& level : levels_) {
-    factor_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count, level.max_small_rows,
-                        A_.data(), L_.data(), U_.data(), info_.data(), s);
-    for (const std::int32_t k : level.large) factor_large_front(k, info_index++);
-  }
+  factor_graph_.run(s, [this] { record_factor(); });
   check_pivots();
   factorized_ = true;
   timings_.factorize_ms = elapsed_ms(start);
+}
+
+void MultifrontalBackend::record_factor() {
+  int info_index = 1;
+  for (const Level& level : levels_) {
+    factor_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count, level.max_small_rows,
+                        A_.data(), L_.data(), U_.data(), info_.data(), ctx_.stream());
+    for (const std::int32_t k : level.large) factor_large_front(k, info_index++);
+  }
 }
 
 void MultifrontalBackend::check_pivots() {
@@ -225,10 +250,19 @@ void MultifrontalBackend::check_pivots() {
                          std::to_string(plan_.perm[static_cast<std::size_t>(failed)]) + ")");
 }
 
+void MultifrontalBackend::reserve_columns(Index m) {
+  if (m <= reserved_columns_) return;
+  const Index columns = (m + kColumnReserve - 1) / kColumnReserve * kColumnReserve;
+  Z_.reserve(static_cast<std::size_t>(n_ * columns));
+  T_.reserve(static_cast<std::size_t>(std::max(max_large_below_, 1)) * static_cast<std::size_t>(columns));
+  reserved_columns_ = columns;
+  forward_graphs_.clear();  // they hold the old pointers
+  solve_graph_.reset();
+}
+
 void MultifrontalBackend::forward(double* Z, int m) {
   const cudaStream_t s = ctx_.stream();
   const auto ld = static_cast<std::int64_t>(n_);
-  T_.reserve(static_cast<std::size_t>(std::max(max_large_below_, 1)) * static_cast<std::size_t>(m));
   const double one = 1.0;
   const double zero = 0.0;
   for (const Level& level : levels_) {
@@ -263,8 +297,10 @@ void MultifrontalBackend::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   for (Index i = 0; i < n_; ++i) staged[i] = b[plan_.perm[static_cast<std::size_t>(i)]];  // P b
   const auto bytes = sizeof(double) * static_cast<std::size_t>(n_);
   SOFTINV_GPU_CHECK(cudaMemcpyAsync(vec_.data(), staged, bytes, cudaMemcpyHostToDevice, ctx_.stream()));
-  forward(vec_.data(), 1);
-  backward(vec_.data());
+  solve_graph_.run(ctx_.stream(), [this] {
+    forward(vec_.data(), 1);
+    backward(vec_.data());
+  });
   SOFTINV_GPU_CHECK(cudaMemcpyAsync(staged, vec_.data(), bytes, cudaMemcpyDeviceToHost, ctx_.stream()));
   ctx_.synchronize();
   x.resize(n_);
@@ -282,12 +318,15 @@ void MultifrontalBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& 
     return;
   }
   const auto count = static_cast<std::size_t>(n_) * static_cast<std::size_t>(m);
-  Z_.reserve(count);
+  reserve_columns(m);
   H_.upload(H, ctx_.stream());
   SOFTINV_GPU_CHECK(cudaMemsetAsync(Z_.data(), 0, sizeof(double) * count, ctx_.stream()));
   scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), perm_inv_.data(), Z_.data(), n_,
                           ctx_.stream());  // Z = P Hᵀ
-  forward(Z_.data(), static_cast<int>(m));  // Z = L⁻¹ P Hᵀ
+  if (forward_graphs_.size() >= kMaxForwardGraphs) forward_graphs_.clear();
+  std::unique_ptr<LaunchGraph>& graph = forward_graphs_[static_cast<int>(m)];
+  if (graph == nullptr) graph = std::make_unique<LaunchGraph>();
+  graph->run(ctx_.stream(), [this, m] { forward(Z_.data(), static_cast<int>(m)); });  // Z = L⁻¹ P Hᵀ
   syrk_to_host(ctx_, Z_.data(), n_, m, n_, W_device_, W_host_, W);
   timings_.compliance_ms = elapsed_ms(start);
 }

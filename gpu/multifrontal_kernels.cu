@@ -1,7 +1,7 @@
 /// @file multifrontal_kernels.cu
 /// gpu-multifrontal's kernels; see multifrontal_kernels.hpp. A small front lives in shared memory as its
-/// packed lower triangle (column j holds rows j .. rows − 1), so that a front of up to ~240 rows fits the
-/// 227 KiB of an H100 block.
+/// packed lower triangle (column j holds rows j .. rows − 1), so that a front of up to 240 rows fits the
+/// 227 KiB of an H100 or H200 block.
 
 #include <algorithm>
 
@@ -16,19 +16,31 @@ constexpr int kThreads = 256;
 /// Blocks per task of assemble_front (a task: A's entries, or one child's update matrix).
 constexpr int kAssembleBlocks = 32;
 
-/// Offset of (i, j), i ≥ j, in the packed lower triangle of an R × R matrix.
-__device__ __forceinline__ int packed(int i, int j, int R) { return j * (2 * R - j + 1) / 2 + (i - j); }
+/// Panel width of the blocked Cholesky of a small front, and the side of one thread's tile of its trailing
+/// update (kTile² accumulators in registers).
+constexpr int kPanel = 16;
+constexpr int kTile = 4;
+
+/// A small front in shared memory: its packed lower triangle F, column j holding rows j .. R − 1, and the
+/// column starts cs, so that F(i, j) = F[cs[j] + i] for i ≥ j.
+struct SharedFront {
+  double* F;
+  int* cs;
+  int R;
+  __device__ double& at(int i, int j) const { return F[cs[j] + i]; }
+};
 
 /// Zero the front, then A's entries, then each child's update matrix (one child at a time: two children
 /// may add to the same entry; within one child the targets differ).
 __device__ void gather_small_front(const MultifrontalTables& t, const MultifrontalFront& f, const double* A,
-                                   const double* U, double* F) {
+                                   const double* U, const SharedFront& S) {
   const int R = f.rows;
-  for (int k = threadIdx.x; k < R * (R + 1) / 2; k += blockDim.x) F[k] = 0.0;
+  for (int j = threadIdx.x; j < R; j += blockDim.x) S.cs[j] = j * (2 * R - j + 1) / 2 - j;
+  for (int k = threadIdx.x; k < R * (R + 1) / 2; k += blockDim.x) S.F[k] = 0.0;
   __syncthreads();
   for (int e = f.entry_begin + threadIdx.x; e < f.entry_end; e += blockDim.x) {
     const int d = t.entry_target[e];
-    F[packed(d % R, d / R, R)] = A[t.entry_source[e]];
+    S.at(d % R, d / R) = A[t.entry_source[e]];
   }
   __syncthreads();
   for (int k = f.child_begin; k < f.child_end; ++k) {
@@ -36,39 +48,79 @@ __device__ void gather_small_front(const MultifrontalTables& t, const Multifront
     const int uc = c.rows - c.cols;
     const int* map = t.parent_rows + c.map_offset;
     const double* Uc = U + c.u_offset;
-    for (int e = threadIdx.x; e < uc * uc; e += blockDim.x) {
-      const int p = e % uc;
-      const int q = e / uc;
-      if (p >= q) F[packed(map[p], map[q], R)] += Uc[e];
-    }
+    for (int q = threadIdx.x / 32; q < uc; q += blockDim.x / 32)  // a warp per column of the child's update
+      for (int p = q + threadIdx.x % 32; p < uc; p += 32) S.at(map[p], map[q]) += Uc[p + static_cast<std::int64_t>(q) * uc];
     __syncthreads();
   }
 }
 
-/// Right-looking Cholesky of the front's first C columns in shared memory, the trailing update covering the
-/// update matrix. @return false on a pivot that is not positive (recorded in failed_column)
-__device__ bool cholesky_small_front(const MultifrontalFront& f, double* F, int* failed_column) {
-  __shared__ int stop;
+/// F(i, k) −= Σ_{j0 ≤ p < j1} F(i, p) F(k, p) for j1 ≤ k ≤ i < R: the panel's rank-(j1 − j0) update of the
+/// trailing lower triangle, a kTile × kTile tile of it per thread.
+__device__ void trailing_update(const SharedFront& S, int j0, int j1) {
+  const int R = S.R;
+  const int w = R - j1;
+  if (w <= 0) return;
+  const int nt = (w + kTile - 1) / kTile;
+  for (int e = threadIdx.x; e < nt * nt; e += blockDim.x) {
+    const int ti = e % nt;
+    const int tk = e / nt;
+    if (ti < tk) continue;
+    const int i0 = j1 + ti * kTile;
+    const int k0 = j1 + tk * kTile;
+    double acc[kTile][kTile] = {};
+    for (int p = j0; p < j1; ++p) {
+      const double* col = S.F + S.cs[p];
+      double a[kTile];
+      double b[kTile];
+#pragma unroll
+      for (int r = 0; r < kTile; ++r) {
+        a[r] = i0 + r < R ? col[i0 + r] : 0.0;
+        b[r] = k0 + r < R ? col[k0 + r] : 0.0;
+      }
+#pragma unroll
+      for (int r = 0; r < kTile; ++r)
+#pragma unroll
+        for (int c = 0; c < kTile; ++c) acc[r][c] += a[r] * b[c];
+    }
+#pragma unroll
+    for (int r = 0; r < kTile; ++r)
+#pragma unroll
+      for (int c = 0; c < kTile; ++c) {
+        const int i = i0 + r;
+        const int k = k0 + c;
+        if (i < R && i >= k) S.at(i, k) -= acc[r][c];
+      }
+  }
+}
+
+/// Blocked right-looking Cholesky of the front's first C columns in shared memory (panels of kPanel
+/// columns, each factorised column by column, then one tiled update of the trailing triangle, which covers
+/// the update matrix). @return false on a pivot that is not positive (recorded in failed_column)
+__device__ bool cholesky_small_front(const MultifrontalFront& f, const SharedFront& S, int* failed_column) {
   const int R = f.rows;
-  for (int j = 0; j < f.cols; ++j) {
-    const int cj = packed(j, j, R);
-    if (threadIdx.x == 0) {
-      const double d = F[cj];
-      stop = d > 0.0 ? 0 : 1;  // also for NaN
-      if (stop != 0) atomicMin(failed_column, f.first_col + j);
-      else F[cj] = sqrt(d);
+  const int lane = static_cast<int>(threadIdx.x % 32);
+  const int warp = static_cast<int>(threadIdx.x / 32);
+  const int warps = static_cast<int>(blockDim.x / 32);
+  for (int j0 = 0; j0 < f.cols; j0 += kPanel) {
+    const int j1 = min(j0 + kPanel, f.cols);
+    for (int j = j0; j < j1; ++j) {
+      const double d = S.at(j, j);  // every thread reads the same value: the branch is uniform
+      if (!(d > 0.0)) {               // also NaN
+        if (threadIdx.x == 0) atomicMin(failed_column, f.first_col + j);
+        return false;
+      }
+      const double pivot = sqrt(d);
+      const double inv = 1.0 / pivot;
+      for (int i = j + 1 + static_cast<int>(threadIdx.x); i < R; i += blockDim.x) S.at(i, j) *= inv;
+      __syncthreads();
+      if (threadIdx.x == 0) S.at(j, j) = pivot;  // nobody reads the diagonal until the next barrier
+      for (int k = j + 1 + warp; k < j1; k += warps) {  // the panel's later columns, a warp each
+        const double lk = S.at(k, j);
+        for (int i = k + lane; i < R; i += 32) S.at(i, k) -= S.at(i, j) * lk;
+      }
+      __syncthreads();
     }
-    __syncthreads();
-    if (stop != 0) return false;
-    const double inv = 1.0 / F[cj];
-    for (int i = j + 1 + threadIdx.x; i < R; i += blockDim.x) F[cj + (i - j)] *= inv;
-    __syncthreads();
-    const int w = R - j - 1;
-    for (int e = threadIdx.x; e < w * w; e += blockDim.x) {
-      const int a = e % w;
-      const int b = e / w;
-      if (a >= b) F[packed(j + 1 + a, j + 1 + b, R)] -= F[cj + 1 + a] * F[cj + 1 + b];
-    }
+    trailing_update(S, j0, j1);
     __syncthreads();
   }
   return true;
@@ -76,25 +128,20 @@ __device__ bool cholesky_small_front(const MultifrontalFront& f, double* F, int*
 
 __global__ void factor_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* A,
                                            double* L, double* U, int* failed_column) {
-  extern __shared__ double F[];
+  extern __shared__ double shared[];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
-  gather_small_front(t, f, A, U, F);
-  if (!cholesky_small_front(f, F, failed_column)) return;
   const int R = f.rows;
   const int C = f.cols;
   const int B = R - C;
+  const SharedFront S{shared, reinterpret_cast<int*>(shared + R * (R + 1) / 2), R};
+  gather_small_front(t, f, A, U, S);
+  if (!cholesky_small_front(f, S, failed_column)) return;
   double* Lf = L + f.x_offset;
-  for (int e = threadIdx.x; e < R * C; e += blockDim.x) {
-    const int i = e % R;
-    const int j = e / R;
-    Lf[e] = i >= j ? F[packed(i, j, R)] : 0.0;
-  }
+  for (int j = threadIdx.x / 32; j < C; j += blockDim.x / 32)  // a warp per column
+    for (int i = threadIdx.x % 32; i < R; i += 32) Lf[i + static_cast<std::int64_t>(j) * R] = i >= j ? S.at(i, j) : 0.0;
   double* Uf = U + f.u_offset;
-  for (int e = threadIdx.x; e < B * B; e += blockDim.x) {
-    const int p = e % B;
-    const int q = e / B;
-    if (p >= q) Uf[e] = F[packed(C + p, C + q, R)];
-  }
+  for (int q = threadIdx.x / 32; q < B; q += blockDim.x / 32)
+    for (int p = q + threadIdx.x % 32; p < B; p += 32) Uf[p + static_cast<std::int64_t>(q) * B] = S.at(C + p, C + q);
 }
 
 /// blockIdx.y = 0: A's entries; k > 0: child k − 1's update matrix. Atomic adds: tasks overlap.
@@ -129,40 +176,42 @@ __global__ void assemble_front_kernel(MultifrontalTables t, std::int32_t front, 
   }
 }
 
-/// One block per (front, chunk of kForwardChunk right-hand sides).
+/// One block per (front, chunk of kForwardChunk right-hand sides); each warp solves whole right-hand sides
+/// against the front's diagonal block on its own (no block barrier), then the block updates the rows below.
 __global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
                                             double* Z, std::int64_t ldz, int m) {
-  extern __shared__ double X[];  // X[j * kForwardChunk + c]
+  extern __shared__ double X[];  // X[c * C + j]: right-hand side c of the chunk, the front's column j
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
   const int C = f.cols;
   const int B = R - C;
   const int c0 = static_cast<int>(blockIdx.y) * kForwardChunk;
   const int mc = min(kForwardChunk, m - c0);
-  const double* Lf = L + f.x_offset;
+  const double* __restrict__ Lf = L + f.x_offset;
   double* Zc = Z + static_cast<std::int64_t>(c0) * ldz;
-  for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
-    X[(e % C) * kForwardChunk + e / C] = Zc[f.first_col + e % C + static_cast<std::int64_t>(e / C) * ldz];
-  __syncthreads();
-  for (int j = 0; j < C; ++j) {
-    if (static_cast<int>(threadIdx.x) < mc) X[j * kForwardChunk + threadIdx.x] /= Lf[j + static_cast<std::int64_t>(j) * R];
-    __syncthreads();
-    const int w = C - j - 1;
-    for (int e = threadIdx.x; e < w * mc; e += blockDim.x) {
-      const int i = j + 1 + e % w;
-      const int c = e / w;
-      X[i * kForwardChunk + c] -= Lf[i + static_cast<std::int64_t>(j) * R] * X[j * kForwardChunk + c];
+  const int lane = static_cast<int>(threadIdx.x % 32);
+  for (int c = static_cast<int>(threadIdx.x / 32); c < mc; c += static_cast<int>(blockDim.x / 32)) {
+    double* x = X + c * C;
+    double* z = Zc + static_cast<std::int64_t>(c) * ldz + f.first_col;
+    for (int j = lane; j < C; j += 32) x[j] = z[j];
+    __syncwarp();
+    for (int j = 0; j < C; ++j) {
+      const double xj = x[j] / Lf[j + static_cast<std::int64_t>(j) * R];
+      __syncwarp();
+      if (lane == 0) x[j] = xj;
+      for (int i = j + 1 + lane; i < C; i += 32) x[i] -= Lf[i + static_cast<std::int64_t>(j) * R] * xj;
+      __syncwarp();
     }
-    __syncthreads();
+    for (int j = lane; j < C; j += 32) z[j] = x[j];
   }
-  for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
-    Zc[f.first_col + e % C + static_cast<std::int64_t>(e / C) * ldz] = X[(e % C) * kForwardChunk + e / C];
+  __syncthreads();
   const std::int32_t* rows = t.row_index + f.row_offset + C;
   for (int e = threadIdx.x; e < B * mc; e += blockDim.x) {
     const int k = e % B;
     const int c = e / B;
+    const double* x = X + c * C;
     double acc = 0.0;
-    for (int j = 0; j < C; ++j) acc += Lf[C + k + static_cast<std::int64_t>(j) * R] * X[j * kForwardChunk + c];
+    for (int j = 0; j < C; ++j) acc += Lf[C + k + static_cast<std::int64_t>(j) * R] * x[j];
     atomicAdd(&Zc[rows[k] + static_cast<std::int64_t>(c) * ldz], -acc);
   }
 }
@@ -204,7 +253,8 @@ __global__ void backward_fronts_kernel(MultifrontalTables t, const std::int32_t*
 }  // namespace
 
 std::size_t small_front_bytes(int rows) {
-  return sizeof(double) * static_cast<std::size_t>(rows) * static_cast<std::size_t>(rows + 1) / 2;
+  const auto r = static_cast<std::size_t>(rows);
+  return sizeof(double) * (r * (r + 1) / 2) + sizeof(int) * r;  // F, then its column starts
 }
 
 int prepare_multifrontal_kernels() {
@@ -212,7 +262,7 @@ int prepare_multifrontal_kernels() {
   int optin = 0;
   SOFTINV_GPU_CHECK(cudaGetDevice(&device));
   SOFTINV_GPU_CHECK(cudaDeviceGetAttribute(&optin, cudaDevAttrMaxSharedMemoryPerBlockOptin, device));
-  const std::size_t usable = static_cast<std::size_t>(optin) - 64;  // the `stop` flag
+  const auto usable = static_cast<std::size_t>(optin);
   SOFTINV_GPU_CHECK(cudaFuncSetAttribute(factor_small_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
                                          static_cast<int>(usable)));
   SOFTINV_GPU_CHECK(cudaFuncSetAttribute(backward_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
