@@ -176,11 +176,28 @@ __global__ void assemble_front_kernel(MultifrontalTables t, std::int32_t front, 
   }
 }
 
-/// One block per (front, chunk of kForwardChunk right-hand sides); each warp solves whole right-hand sides
-/// against the front's diagonal block on its own (no block barrier), then the block updates the rows below.
+/// X(j1.., c) −= L(j1.., j0..j1) X(j0..j1, c) for the front's own rows below a solved panel (L from global
+/// memory, X in shared memory: X[c * C + j]).
+__device__ void forward_panel_update(const double* __restrict__ Lf, int R, int C, int j0, int j1, int mc,
+                                     double* X) {
+  const int w = C - j1;
+  for (int e = threadIdx.x; e < w * mc; e += blockDim.x) {
+    const int i = j1 + e % w;
+    double* x = X + (e / w) * C;
+    double acc = 0.0;
+#pragma unroll 4
+    for (int p = j0; p < j1; ++p) acc += Lf[i + static_cast<std::int64_t>(p) * R] * x[p];
+    x[i] -= acc;
+  }
+}
+
+/// One block per (front, chunk of kForwardChunk right-hand sides): the front's diagonal block solved panel
+/// by panel (the panel's triangle staged in shared memory, each warp solving whole right-hand sides with
+/// shuffles), then the rows below updated with atomic adds (fronts of one level may share them).
 __global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
                                             double* Z, std::int64_t ldz, int m) {
   extern __shared__ double X[];  // X[c * C + j]: right-hand side c of the chunk, the front's column j
+  __shared__ double D[kPanel * kPanel];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
   const int C = f.cols;
@@ -190,27 +207,38 @@ __global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int
   const double* __restrict__ Lf = L + f.x_offset;
   double* Zc = Z + static_cast<std::int64_t>(c0) * ldz;
   const int lane = static_cast<int>(threadIdx.x % 32);
-  for (int c = static_cast<int>(threadIdx.x / 32); c < mc; c += static_cast<int>(blockDim.x / 32)) {
-    double* x = X + c * C;
-    double* z = Zc + static_cast<std::int64_t>(c) * ldz + f.first_col;
-    for (int j = lane; j < C; j += 32) x[j] = z[j];
-    __syncwarp();
-    for (int j = 0; j < C; ++j) {
-      const double xj = x[j] / Lf[j + static_cast<std::int64_t>(j) * R];
-      __syncwarp();
-      if (lane == 0) x[j] = xj;
-      for (int i = j + 1 + lane; i < C; i += 32) x[i] -= Lf[i + static_cast<std::int64_t>(j) * R] * xj;
-      __syncwarp();
+  for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
+    X[e] = Zc[f.first_col + e % C + static_cast<std::int64_t>(e / C) * ldz];
+  for (int j0 = 0; j0 < C; j0 += kPanel) {
+    const int nb = min(kPanel, C - j0);
+    for (int e = threadIdx.x; e < nb * nb; e += blockDim.x) {
+      const int r = e % nb;
+      const int c = e / nb;
+      D[r + kPanel * c] = r >= c ? Lf[j0 + r + static_cast<std::int64_t>(j0 + c) * R] : 0.0;
     }
-    for (int j = lane; j < C; j += 32) z[j] = x[j];
+    __syncthreads();
+    for (int c = static_cast<int>(threadIdx.x / 32); c < mc; c += static_cast<int>(blockDim.x / 32)) {
+      double v = lane < nb ? X[c * C + j0 + lane] : 0.0;
+      for (int r = 0; r < nb; ++r) {
+        const double xr = __shfl_sync(0xffffffffU, v, r) / D[r + kPanel * r];
+        if (lane == r) v = xr;
+        else if (lane > r && lane < nb) v -= D[lane + kPanel * r] * xr;
+      }
+      if (lane < nb) X[c * C + j0 + lane] = v;
+    }
+    __syncthreads();
+    forward_panel_update(Lf, R, C, j0, j0 + nb, mc, X);
+    __syncthreads();
   }
-  __syncthreads();
+  for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
+    Zc[f.first_col + e % C + static_cast<std::int64_t>(e / C) * ldz] = X[e];
   const std::int32_t* rows = t.row_index + f.row_offset + C;
   for (int e = threadIdx.x; e < B * mc; e += blockDim.x) {
     const int k = e % B;
     const int c = e / B;
     const double* x = X + c * C;
     double acc = 0.0;
+#pragma unroll 4
     for (int j = 0; j < C; ++j) acc += Lf[C + k + static_cast<std::int64_t>(j) * R] * x[j];
     atomicAdd(&Zc[rows[k] + static_cast<std::int64_t>(c) * ldz], -acc);
   }
