@@ -93,34 +93,67 @@ __device__ void trailing_update(const SharedFront& S, int j0, int j1) {
   }
 }
 
-/// Blocked right-looking Cholesky of the front's first C columns in shared memory (panels of kPanel
-/// columns, each factorised column by column, then one tiled update of the trailing triangle, which covers
-/// the update matrix). @return false on a pivot that is not positive (recorded in failed_column)
-__device__ bool cholesky_small_front(const MultifrontalFront& f, const SharedFront& S, int* failed_column) {
-  const int R = f.rows;
+/// Warp 0 factorises the panel's nb × nb diagonal block in place (lanes are its rows).
+/// @return the first column whose pivot is not positive, or −1 (the same in every lane)
+__device__ int factor_diagonal_block(const SharedFront& S, int j0, int nb) {
   const int lane = static_cast<int>(threadIdx.x % 32);
-  const int warp = static_cast<int>(threadIdx.x / 32);
-  const int warps = static_cast<int>(blockDim.x / 32);
-  for (int j0 = 0; j0 < f.cols; j0 += kPanel) {
-    const int j1 = min(j0 + kPanel, f.cols);
-    for (int j = j0; j < j1; ++j) {
-      const double d = S.at(j, j);  // every thread reads the same value: the branch is uniform
-      if (!(d > 0.0)) {               // also NaN
-        if (threadIdx.x == 0) atomicMin(failed_column, f.first_col + j);
-        return false;
-      }
-      const double pivot = sqrt(d);
-      const double inv = 1.0 / pivot;
-      for (int i = j + 1 + static_cast<int>(threadIdx.x); i < R; i += blockDim.x) S.at(i, j) *= inv;
-      __syncthreads();
-      if (threadIdx.x == 0) S.at(j, j) = pivot;  // nobody reads the diagonal until the next barrier
-      for (int k = j + 1 + warp; k < j1; k += warps) {  // the panel's later columns, a warp each
-        const double lk = S.at(k, j);
-        for (int i = k + lane; i < R; i += 32) S.at(i, k) -= S.at(i, j) * lk;
-      }
-      __syncthreads();
+  for (int jj = 0; jj < nb; ++jj) {
+    const int j = j0 + jj;
+    const double d = S.at(j, j);
+    if (!(d > 0.0)) return j;  // also NaN; d is the same in every lane
+    const double pivot = sqrt(d);
+    __syncwarp();
+    if (lane == jj) S.at(j, j) = pivot;
+    if (lane > jj && lane < nb) S.at(j0 + lane, j) /= pivot;
+    __syncwarp();
+    for (int kk = jj + 1; kk < nb; ++kk)
+      if (lane >= kk && lane < nb) S.at(j0 + lane, j0 + kk) -= S.at(j0 + lane, j) * S.at(j0 + kk, j);
+    __syncwarp();
+  }
+  return -1;
+}
+
+/// Rows i ≥ j0 + nb of the panel: L(i, panel) ← A(i, panel) L₁₁⁻ᵀ, a row per thread (forward substitution
+/// with the panel's factorised diagonal block, in registers).
+__device__ void solve_panel_rows(const SharedFront& S, int j0, int nb) {
+  for (int i = j0 + nb + static_cast<int>(threadIdx.x); i < S.R; i += blockDim.x) {
+    double x[kPanel];
+#pragma unroll
+    for (int p = 0; p < kPanel; ++p) x[p] = p < nb ? S.at(i, j0 + p) : 0.0;
+#pragma unroll
+    for (int p = 0; p < kPanel; ++p) {
+      if (p >= nb) break;
+      x[p] /= S.at(j0 + p, j0 + p);
+#pragma unroll
+      for (int q = p + 1; q < kPanel; ++q)
+        if (q < nb) x[q] -= S.at(j0 + q, j0 + p) * x[p];
     }
-    trailing_update(S, j0, j1);
+#pragma unroll
+    for (int p = 0; p < kPanel; ++p)
+      if (p < nb) S.at(i, j0 + p) = x[p];
+  }
+}
+
+/// Blocked right-looking Cholesky of the front's first C columns in shared memory, by panels of kPanel
+/// columns: warp 0 factorises the panel's diagonal block, every thread solves rows of the panel below it,
+/// then one tiled update of the trailing triangle (which covers the update matrix): three barriers a
+/// panel. @return false on a pivot that is not positive (recorded in failed_column)
+__device__ bool cholesky_small_front(const MultifrontalFront& f, const SharedFront& S, int* failed_column) {
+  __shared__ int bad;
+  for (int j0 = 0; j0 < f.cols; j0 += kPanel) {
+    const int nb = min(kPanel, f.cols - j0);
+    if (threadIdx.x < 32) {
+      const int failed = factor_diagonal_block(S, j0, nb);
+      if (threadIdx.x == 0) bad = failed;
+    }
+    __syncthreads();
+    if (bad >= 0) {  // the same for every thread
+      if (threadIdx.x == 0) atomicMin(failed_column, f.first_col + bad);
+      return false;
+    }
+    solve_panel_rows(S, j0, nb);
+    __syncthreads();
+    trailing_update(S, j0, j0 + nb);
     __syncthreads();
   }
   return true;
