@@ -18,8 +18,10 @@ const char* cusolver_status_text(cusolverStatus_t status);
 /// @param[in] status  return value of a CUDA runtime call
 /// @param[in] call    the call's source text, for the message
 inline void check(cudaError_t status, const char* call) {
-  if (status != cudaSuccess)
+  if (status != cudaSuccess) {
+    (void)cudaGetLastError();  // clear a non-sticky error, so that the next launch check does not report it
     throw CudaError("CUDA runtime", call, static_cast<int>(status), cudaGetErrorString(status));
+  }
 }
 
 inline void check(cusparseStatus_t status, const char* call) {

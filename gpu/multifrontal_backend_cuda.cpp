@@ -40,7 +40,6 @@ struct Level {
   int small_count = 0;
   int count = 0;
   int max_small_rows = 0;
-  int max_small_cols = 0;
   int max_cols = 0;
   std::vector<std::int32_t> large;  ///< the large fronts
 };
@@ -133,7 +132,6 @@ void MultifrontalBackend::build_levels() {
       }
       all.push_back(s);
       level.max_small_rows = std::max(level.max_small_rows, f.rows);
-      level.max_small_cols = std::max(level.max_small_cols, f.cols);
     }
     level.small_count = static_cast<int>(all.size()) - level.begin;
     all.insert(all.end(), level.large.begin(), level.large.end());
@@ -266,7 +264,7 @@ void MultifrontalBackend::forward(double* Z, int m) {
   const double one = 1.0;
   const double zero = 0.0;
   for (const Level& level : levels_) {
-    forward_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count, level.max_small_cols,
+    forward_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count, level.max_small_rows,
                          L_.data(), Z, ld, m, s);
     for (const std::int32_t k : level.large) {
       const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(k)];

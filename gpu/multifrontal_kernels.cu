@@ -93,29 +93,45 @@ __device__ void trailing_update(const SharedFront& S, int j0, int j1) {
   }
 }
 
-/// Warp 0 factorises the panel's nb × nb diagonal block in place (lanes are its rows).
+/// Warp 0 factorises the panel's nb × nb diagonal block: lane r holds row r in registers, the columns are
+/// eliminated with shuffles; the result goes back to the front and, column-major, to D (kPanel × kPanel).
 /// @return the first column whose pivot is not positive, or −1 (the same in every lane)
-__device__ int factor_diagonal_block(const SharedFront& S, int j0, int nb) {
+__device__ int factor_diagonal_block(const SharedFront& S, int j0, int nb, double* D) {
   const int lane = static_cast<int>(threadIdx.x % 32);
-  for (int jj = 0; jj < nb; ++jj) {
-    const int j = j0 + jj;
-    const double d = S.at(j, j);
-    if (!(d > 0.0)) return j;  // also NaN; d is the same in every lane
+  double a[kPanel];
+#pragma unroll
+  for (int c = 0; c < kPanel; ++c) a[c] = lane < nb && c <= lane ? S.at(j0 + lane, j0 + c) : 0.0;
+  int failed = -1;
+#pragma unroll
+  for (int jj = 0; jj < kPanel; ++jj) {
+    if (jj >= nb) break;
+    const double d = __shfl_sync(0xffffffffU, a[jj], jj);
+    if (!(d > 0.0)) {  // also NaN; the same in every lane
+      failed = j0 + jj;
+      break;
+    }
     const double pivot = sqrt(d);
-    __syncwarp();
-    if (lane == jj) S.at(j, j) = pivot;
-    if (lane > jj && lane < nb) S.at(j0 + lane, j) /= pivot;
-    __syncwarp();
-    for (int kk = jj + 1; kk < nb; ++kk)
-      if (lane >= kk && lane < nb) S.at(j0 + lane, j0 + kk) -= S.at(j0 + lane, j) * S.at(j0 + kk, j);
-    __syncwarp();
+    if (lane == jj) a[jj] = pivot;
+    else if (lane > jj) a[jj] /= pivot;
+#pragma unroll
+    for (int kk = jj + 1; kk < kPanel; ++kk) {
+      const double lk = __shfl_sync(0xffffffffU, a[jj], kk);  // L(kk, jj), held by lane kk
+      if (lane >= kk) a[kk] -= a[jj] * lk;
+    }
   }
+  if (failed >= 0) return failed;
+#pragma unroll
+  for (int c = 0; c < kPanel; ++c)
+    if (lane < nb && c <= lane) {
+      S.at(j0 + lane, j0 + c) = a[c];
+      D[lane + kPanel * c] = a[c];
+    }
   return -1;
 }
 
 /// Rows i ≥ j0 + nb of the panel: L(i, panel) ← A(i, panel) L₁₁⁻ᵀ, a row per thread (forward substitution
-/// with the panel's factorised diagonal block, in registers).
-__device__ void solve_panel_rows(const SharedFront& S, int j0, int nb) {
+/// with the panel's factorised diagonal block D, in registers).
+__device__ void solve_panel_rows(const SharedFront& S, int j0, int nb, const double* D) {
   for (int i = j0 + nb + static_cast<int>(threadIdx.x); i < S.R; i += blockDim.x) {
     double x[kPanel];
 #pragma unroll
@@ -123,10 +139,9 @@ __device__ void solve_panel_rows(const SharedFront& S, int j0, int nb) {
 #pragma unroll
     for (int p = 0; p < kPanel; ++p) {
       if (p >= nb) break;
-      x[p] /= S.at(j0 + p, j0 + p);
+      x[p] /= D[p + kPanel * p];
 #pragma unroll
-      for (int q = p + 1; q < kPanel; ++q)
-        if (q < nb) x[q] -= S.at(j0 + q, j0 + p) * x[p];
+      for (int q = p + 1; q < kPanel; ++q) x[q] -= D[q + kPanel * p] * x[p];  // D is zero past nb
     }
 #pragma unroll
     for (int p = 0; p < kPanel; ++p)
@@ -140,10 +155,13 @@ __device__ void solve_panel_rows(const SharedFront& S, int j0, int nb) {
 /// panel. @return false on a pivot that is not positive (recorded in failed_column)
 __device__ bool cholesky_small_front(const MultifrontalFront& f, const SharedFront& S, int* failed_column) {
   __shared__ int bad;
+  __shared__ double D[kPanel * kPanel];
   for (int j0 = 0; j0 < f.cols; j0 += kPanel) {
     const int nb = min(kPanel, f.cols - j0);
+    for (int e = static_cast<int>(threadIdx.x); e < kPanel * kPanel; e += blockDim.x) D[e] = 0.0;
+    __syncthreads();
     if (threadIdx.x < 32) {
-      const int failed = factor_diagonal_block(S, j0, nb);
+      const int failed = factor_diagonal_block(S, j0, nb, D);
       if (threadIdx.x == 0) bad = failed;
     }
     __syncthreads();
@@ -151,7 +169,7 @@ __device__ bool cholesky_small_front(const MultifrontalFront& f, const SharedFro
       if (threadIdx.x == 0) atomicMin(failed_column, f.first_col + bad);
       return false;
     }
-    solve_panel_rows(S, j0, nb);
+    solve_panel_rows(S, j0, nb, D);
     __syncthreads();
     trailing_update(S, j0, j0 + nb);
     __syncthreads();
@@ -209,72 +227,64 @@ __global__ void assemble_front_kernel(MultifrontalTables t, std::int32_t front, 
   }
 }
 
-/// X(j1.., c) −= L(j1.., j0..j1) X(j0..j1, c) for the front's own rows below a solved panel (L from global
-/// memory, X in shared memory: X[c * C + j]).
-__device__ void forward_panel_update(const double* __restrict__ Lf, int R, int C, int j0, int j1, int mc,
-                                     double* X) {
-  const int w = C - j1;
-  for (int e = threadIdx.x; e < w * mc; e += blockDim.x) {
-    const int i = j1 + e % w;
-    double* x = X + (e / w) * C;
-    double acc = 0.0;
-#pragma unroll 4
-    for (int p = j0; p < j1; ++p) acc += Lf[i + static_cast<std::int64_t>(p) * R] * x[p];
-    x[i] -= acc;
-  }
-}
-
-/// One block per (front, chunk of kForwardChunk right-hand sides): the front's diagonal block solved panel
-/// by panel (the panel's triangle staged in shared memory, each warp solving whole right-hand sides with
-/// shuffles), then the rows below updated with atomic adds (fronts of one level may share them).
+/// One block per (front, chunk of kForwardChunk right-hand sides), the front's columns by panels of kPanel:
+/// the panel's rows of L staged in shared memory, its triangle solved by each warp for whole right-hand sides
+/// (shuffles), then the front's later rows updated and the rows below accumulated; those are added to Z with
+/// atomic adds at the end (fronts of one level may share them). Shared memory: 2 · rows · kForwardChunk
+/// doubles (X and Y), plus the panel's (rows − j0) × kPanel.
 __global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
                                             double* Z, std::int64_t ldz, int m) {
-  extern __shared__ double X[];  // X[c * C + j]: right-hand side c of the chunk, the front's column j
-  __shared__ double D[kPanel * kPanel];
+  extern __shared__ double smem[];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
   const int C = f.cols;
   const int B = R - C;
+  double* X = smem;                    // X[c * C + j]: right-hand side c of the chunk, the front's column j
+  double* Y = X + C * kForwardChunk;   // Y[c * B + k]: what the front subtracts from its row k below
+  double* P = Y + B * kForwardChunk;   // the panel: P[r + (R − j0) · p] = L(j0 + r, j0 + p)
   const int c0 = static_cast<int>(blockIdx.y) * kForwardChunk;
   const int mc = min(kForwardChunk, m - c0);
-  const double* __restrict__ Lf = L + f.x_offset;
+  const double* Lf = L + f.x_offset;
   double* Zc = Z + static_cast<std::int64_t>(c0) * ldz;
   const int lane = static_cast<int>(threadIdx.x % 32);
   for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
     X[e] = Zc[f.first_col + e % C + static_cast<std::int64_t>(e / C) * ldz];
+  for (int e = threadIdx.x; e < B * mc; e += blockDim.x) Y[e] = 0.0;
   for (int j0 = 0; j0 < C; j0 += kPanel) {
     const int nb = min(kPanel, C - j0);
-    for (int e = threadIdx.x; e < nb * nb; e += blockDim.x) {
-      const int r = e % nb;
-      const int c = e / nb;
-      D[r + kPanel * c] = r >= c ? Lf[j0 + r + static_cast<std::int64_t>(j0 + c) * R] : 0.0;
-    }
+    const int ld = R - j0;
+    __syncthreads();  // the previous panel is read
+    for (int e = threadIdx.x; e < ld * nb; e += blockDim.x)
+      P[e] = Lf[j0 + e % ld + static_cast<std::int64_t>(j0 + e / ld) * R];
     __syncthreads();
     for (int c = static_cast<int>(threadIdx.x / 32); c < mc; c += static_cast<int>(blockDim.x / 32)) {
       double v = lane < nb ? X[c * C + j0 + lane] : 0.0;
       for (int r = 0; r < nb; ++r) {
-        const double xr = __shfl_sync(0xffffffffU, v, r) / D[r + kPanel * r];
+        const double xr = __shfl_sync(0xffffffffU, v, r) / P[r + ld * r];
         if (lane == r) v = xr;
-        else if (lane > r && lane < nb) v -= D[lane + kPanel * r] * xr;
+        else if (lane > r && lane < nb) v -= P[lane + ld * r] * xr;
       }
       if (lane < nb) X[c * C + j0 + lane] = v;
     }
     __syncthreads();
-    forward_panel_update(Lf, R, C, j0, j0 + nb, mc, X);
-    __syncthreads();
+    const int w = C - j0 - nb;  // the front's own later rows, then its rows below
+    for (int e = threadIdx.x; e < (w + B) * mc; e += blockDim.x) {
+      const int r = e % (w + B);
+      const int c = e / (w + B);
+      const double* x = X + c * C + j0;
+      const double* lrow = P + nb + r;  // row j0 + nb + r of the panel
+      double acc = 0.0;
+      for (int p = 0; p < nb; ++p) acc += lrow[ld * p] * x[p];
+      if (r < w) X[c * C + j0 + nb + r] -= acc;
+      else Y[c * B + r - w] += acc;
+    }
   }
+  __syncthreads();
   for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
     Zc[f.first_col + e % C + static_cast<std::int64_t>(e / C) * ldz] = X[e];
   const std::int32_t* rows = t.row_index + f.row_offset + C;
-  for (int e = threadIdx.x; e < B * mc; e += blockDim.x) {
-    const int k = e % B;
-    const int c = e / B;
-    const double* x = X + c * C;
-    double acc = 0.0;
-#pragma unroll 4
-    for (int j = 0; j < C; ++j) acc += Lf[C + k + static_cast<std::int64_t>(j) * R] * x[j];
-    atomicAdd(&Zc[rows[k] + static_cast<std::int64_t>(c) * ldz], -acc);
-  }
+  for (int e = threadIdx.x; e < B * mc; e += blockDim.x)
+    atomicAdd(&Zc[rows[e % B] + static_cast<std::int64_t>(e / B) * ldz], -Y[(e / B) * B + e % B]);
 }
 
 __global__ void subtract_rows_kernel(const std::int32_t* rows, const double* T, int below, int m, double* Z,
@@ -313,6 +323,10 @@ __global__ void backward_fronts_kernel(MultifrontalTables t, const std::int32_t*
 
 }  // namespace
 
+std::size_t forward_front_bytes(int rows) {
+  return sizeof(double) * static_cast<std::size_t>(rows) * (2 * kForwardChunk + kPanel);
+}
+
 std::size_t small_front_bytes(int rows) {
   const auto r = static_cast<std::size_t>(rows);
   return sizeof(double) * (r * (r + 1) / 2) + sizeof(int) * r;  // F, then its column starts
@@ -323,13 +337,23 @@ int prepare_multifrontal_kernels() {
   int optin = 0;
   SOFTINV_GPU_CHECK(cudaGetDevice(&device));
   SOFTINV_GPU_CHECK(cudaDeviceGetAttribute(&optin, cudaDevAttrMaxSharedMemoryPerBlockOptin, device));
-  const auto usable = static_cast<std::size_t>(optin);
+  // Static and dynamic shared memory together may not exceed the opt-in limit.
+  cudaFuncAttributes factor{};
+  cudaFuncAttributes backward{};
+  SOFTINV_GPU_CHECK(cudaFuncGetAttributes(&factor, factor_small_fronts_kernel));
+  SOFTINV_GPU_CHECK(cudaFuncGetAttributes(&backward, backward_fronts_kernel));
+  cudaFuncAttributes forward{};
+  SOFTINV_GPU_CHECK(cudaFuncGetAttributes(&forward, forward_small_fronts_kernel));
+  SOFTINV_GPU_CHECK(cudaFuncSetAttribute(forward_small_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
+                                         optin - static_cast<int>(forward.sharedSizeBytes)));
+  const auto usable = static_cast<std::size_t>(optin) - factor.sharedSizeBytes;
   SOFTINV_GPU_CHECK(cudaFuncSetAttribute(factor_small_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
                                          static_cast<int>(usable)));
   SOFTINV_GPU_CHECK(cudaFuncSetAttribute(backward_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                         static_cast<int>(usable)));
+                                         optin - static_cast<int>(backward.sharedSizeBytes)));
+  const auto forward_usable = static_cast<std::size_t>(optin) - forward.sharedSizeBytes;
   int rows = 1;
-  while (small_front_bytes(rows + 1) <= usable) ++rows;
+  while (small_front_bytes(rows + 1) <= usable && forward_front_bytes(rows + 1) <= forward_usable) ++rows;
   return rows;
 }
 
@@ -348,11 +372,11 @@ void assemble_front(const MultifrontalTables& t, std::int32_t front, const Multi
   check_launch("assemble_front_kernel");
 }
 
-void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,
+void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_rows,
                           const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream) {
   if (count == 0 || m == 0) return;
   const dim3 grid(static_cast<unsigned>(count), static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
-  const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(max_cols) * kForwardChunk;
+  const std::size_t bytes = forward_front_bytes(max_rows);
   forward_small_fronts_kernel<<<grid, kThreads, bytes, stream>>>(t, front_list, L, Z, ldz, m);
   check_launch("forward_small_fronts_kernel");
 }

@@ -36,10 +36,14 @@ void factor_small_fronts(const MultifrontalTables& t, const std::int32_t* front_
 void assemble_front(const MultifrontalTables& t, std::int32_t front, const MultifrontalFront& f,
                     const double* A, double* L, double* U, cudaStream_t stream);
 
+/// Shared memory, bytes, that forward_small_fronts uses for a front of `rows` rows.
+std::size_t forward_front_bytes(int rows);
+
 /// Z ← L⁻¹ Z restricted to the fronts of the list: their diagonal blocks solved, the rows below updated
 /// (atomic adds: fronts of one level may update the same rows).
-/// @param[in,out] Z  (n × m, column-major, leading dimension ldz)
-void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,
+/// @param[in]     max_rows  the largest front in the list (sets the shared memory)
+/// @param[in,out] Z         (n × m, column-major, leading dimension ldz)
+void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_rows,
                           const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream);
 
 /// Z[rows[k], c] −= T[k + c · below] for k < below, c < m (a large front's update, T = L₂₁ X).
