@@ -81,7 +81,7 @@ std::unique_ptr<ComplianceBackend> make_backend(BackendKind kind, Index num_dofs
 
 /// With a GPU, `Auto` picks gpu-dense for bodies of at most this many DoFs, else the sparse GPU backend: 0
 /// where gpu-cudss is compiled in (it is the fastest at every size measured), 12,000 where the sparse one is
-/// gpu-sparse (cpu/backend_factory.cpp gives the measurements).
+/// gpu-multifrontal (cpu/backend_factory.cpp gives the measurements).
 Index auto_dense_max_dofs();
 
 /// One line per backend: name, compiled in or not, usable here or why not.

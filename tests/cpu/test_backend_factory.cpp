@@ -34,7 +34,7 @@ TEST(BackendFactory, AutoPicksCpuWithoutGpuElseByBodySize) {
       EXPECT_EQ(make_backend(BackendKind::Auto, dofs)->name(), "cpu") << dofs << " DoFs, " << why;
     return;
   }
-  const std::string sparse = gpu::cudss_compiled() ? "gpu-cudss" : "gpu-sparse";
+  const std::string sparse = gpu::cudss_compiled() ? "gpu-cudss" : "gpu-multifrontal";
   if (gpu::cudss_compiled()) {
     EXPECT_EQ(auto_dense_max_dofs(), 0);
     EXPECT_EQ(make_backend(BackendKind::Auto, 3000)->name(), "gpu-cudss");  // the trunk's or the cup's size
@@ -42,7 +42,7 @@ TEST(BackendFactory, AutoPicksCpuWithoutGpuElseByBodySize) {
     EXPECT_EQ(auto_dense_max_dofs(), 12000);
     EXPECT_EQ(make_backend(BackendKind::Auto, 3000)->name(), "gpu-dense");
     EXPECT_EQ(make_backend(BackendKind::Auto, 12000)->name(), "gpu-dense");  // the threshold itself
-    EXPECT_EQ(make_backend(BackendKind::Auto, 12001)->name(), "gpu-sparse");
+    EXPECT_EQ(make_backend(BackendKind::Auto, 12001)->name(), "gpu-multifrontal");
   }
   EXPECT_EQ(make_backend(BackendKind::Auto, 60000)->name(), sparse);
 }
