@@ -148,7 +148,8 @@ void add_compliance_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("compliance", "time the compliance W = H A^-1 H^T of random rows on a mesh");
   add_body_options(*cmd, options->body, true);
   cmd->add_option("--rows", options->rows, "random:M[:SEED] rows of mixed types")->capture_default_str();
-  cmd->add_option("--backend", options->backend, "cpu-ref | cpu | gpu-sparse | gpu-dense | gpu-cudss | gpu-multifrontal | auto")
+  cmd->add_option("--backend", options->backend,
+                  "cpu-ref | cpu | gpu-sparse | gpu-dense | gpu-cudss | gpu-multifrontal | auto")
       ->capture_default_str();
   cmd->add_option("--repeat", options->repeat, "repeats; the median time of each phase is printed")
       ->capture_default_str();

@@ -99,7 +99,9 @@ void add_run_command(CLI::App& app) {
   auto o = std::make_shared<RunCommandOptions>();
   CLI::App* cmd = app.add_subcommand("run", "closed-loop inverse control of a robot (softinv robots lists them)");
   cmd->add_option("robot", o->robot, "robot name")->required();
-  cmd->add_option("--backend", o->backend, "cpu-ref | cpu | gpu-sparse | gpu-dense | gpu-cudss | gpu-multifrontal | auto")->capture_default_str();
+  cmd->add_option("--backend", o->backend,
+                  "cpu-ref | cpu | gpu-sparse | gpu-dense | gpu-cudss | gpu-multifrontal | auto")
+      ->capture_default_str();
   cmd->add_option("--solver", o->solver, "pivoting | enumerate | branch-and-bound")->capture_default_str();
   cmd->add_option("--steps", o->steps, "steps (default: the robot's scenario)");
   cmd->add_option("--dt", o->dt, "time step, s (default: the robot's)");

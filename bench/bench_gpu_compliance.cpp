@@ -221,7 +221,7 @@ void bench_step_checked(benchmark::State& state, const std::string& scene_name, 
 }
 
 void register_all() {
-  const BackendKind all[] = {BackendKind::CpuRef, BackendKind::Cpu, BackendKind::GpuSparse,
+  const BackendKind all[] = {BackendKind::CpuRef,   BackendKind::Cpu,      BackendKind::GpuSparse,
                              BackendKind::GpuDense, BackendKind::GpuCudss, BackendKind::GpuMultifrontal};
   for (const char* scene_name : {"TrunkAndCup", "TrunkAndCupMerged", "Box6k", "Box20k", "Box60k"}) {
     const bool large = std::string(scene_name) == "Box60k";
@@ -297,10 +297,13 @@ void register_multifrontal_variants() {
   for (const char* scene_name : {"TrunkAndCup", "Box6k", "Box20k", "Box60k"}) {
     const bool large = std::string(scene_name) == "Box60k" || std::string(scene_name) == "Box20k";
     for (const int rows : {32, 128}) {
-      const std::string name = std::string("Multifrontal/") + scene_name + "/small_front_rows:" + std::to_string(rows);
+      const std::string name =
+          std::string("Multifrontal/") + scene_name + "/small_front_rows:" + std::to_string(rows);
       softinv::gpu::MultifrontalOptions options;
       options.small_front_rows = rows;
-      const BackendMaker make = [options](Index /*dofs*/) { return softinv::gpu::make_multifrontal_backend(options); };
+      const BackendMaker make = [options](Index /*dofs*/) {
+        return softinv::gpu::make_multifrontal_backend(options);
+      };
       auto* b = benchmark::RegisterBenchmark(name.c_str(), [scene_name, make](benchmark::State& state) {
         bench_step(state, scene_name, BackendKind::GpuMultifrontal, make, false);
       });

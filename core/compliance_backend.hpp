@@ -1,8 +1,9 @@
 #pragma once
 /// @file compliance_backend.hpp
 /// The compliance backend interface: every backend-dependent operation of a time step, declared once.
-/// Implemented in cpu/ (cpu-ref, cpu) and gpu/ (gpu-sparse, gpu-dense, gpu-cudss, gpu-multifrontal). One instance serves one body
-/// (one system matrix A); a scene with several bodies holds one instance per body and sums their W.
+/// Implemented in cpu/ (cpu-ref, cpu) and gpu/ (gpu-sparse, gpu-dense, gpu-cudss, gpu-multifrontal). One
+/// instance serves one body (one system matrix A); a scene with several bodies holds one instance per body
+/// and sums their W.
 
 #include <memory>
 #include <string>
@@ -33,7 +34,8 @@ class ComplianceBackend {
   ComplianceBackend(const ComplianceBackend&) = delete;
   ComplianceBackend& operator=(const ComplianceBackend&) = delete;
 
-  /// The backend's run-time name ("cpu-ref", "cpu", "gpu-sparse", "gpu-dense", "gpu-cudss", "gpu-multifrontal").
+  /// The backend's run-time name ("cpu-ref", "cpu", "gpu-sparse", "gpu-dense", "gpu-cudss",
+  /// "gpu-multifrontal").
   [[nodiscard]] virtual std::string name() const = 0;
 
   /// Symbolic analysis (ordering, elimination tree, device buffers) of A's pattern; once per pattern.
@@ -70,7 +72,8 @@ class ComplianceBackend {
 /// The backends, chosen at run time by name.
 enum class BackendKind { CpuRef, Cpu, GpuSparse, GpuDense, GpuCudss, GpuMultifrontal, Auto };
 
-/// "cpu-ref", "cpu", "gpu-sparse", "gpu-dense", "gpu-cudss", "gpu-multifrontal", "auto"; throws InvalidArgument listing the valid names.
+/// "cpu-ref", "cpu", "gpu-sparse", "gpu-dense", "gpu-cudss", "gpu-multifrontal", "auto"; throws
+/// InvalidArgument listing the valid names.
 BackendKind parse_backend_kind(std::string_view name);
 std::string_view backend_kind_name(BackendKind kind);
 

@@ -27,8 +27,7 @@ void LaunchGraph::run(cudaStream_t stream, const std::function<void()>& record) 
     }
     if (!capture_failed_) {
       const cudaError_t ended = cudaStreamEndCapture(stream, &graph);
-      const cudaError_t made =
-          ended == cudaSuccess ? cudaGraphInstantiate(&exec_, graph, 0) : ended;
+      const cudaError_t made = ended == cudaSuccess ? cudaGraphInstantiate(&exec_, graph, 0) : ended;
       if (graph != nullptr) cudaGraphDestroy(graph);
       if (made != cudaSuccess) {
         (void)cudaGetLastError();

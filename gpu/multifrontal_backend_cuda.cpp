@@ -84,8 +84,8 @@ class MultifrontalBackend final : public ComplianceBackend {
     forward_graphs_.clear();
   }
   [[nodiscard]] MultifrontalTables tables() const {
-    return {fronts_.data(), row_index_.data(), entry_source_.data(), entry_target_.data(), children_.data(),
-            parent_rows_.data()};
+    return {fronts_.data(),       row_index_.data(), entry_source_.data(),
+            entry_target_.data(), children_.data(),  parent_rows_.data()};
   }
   void require_factor(const char* call) const {
     if (!factorized_)
@@ -105,7 +105,8 @@ class MultifrontalBackend final : public ComplianceBackend {
   DeviceBuffer<std::int32_t> row_index_, entry_source_, entry_target_, children_, parent_rows_, level_fronts_;
   DeviceBuffer<std::int32_t> perm_inv_;
   DeviceBuffer<double> A_, L_, U_, work_, T_, Z_, vec_, W_device_;
-  DeviceBuffer<int> info_;  // [0]: the first failed column of the small fronts; [1 + k]: large front k's potrf
+  DeviceBuffer<int>
+      info_;  // [0]: the first failed column of the small fronts; [1 + k]: large front k's potrf
   PinnedBuffer<int> info_host_;
   PinnedBuffer<double> vec_host_, W_host_;
   DeviceCsr H_;
@@ -173,8 +174,8 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
     for (const std::int32_t k : level.large) {
       const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(k)];
       int w = 0;
-      SOFTINV_GPU_CHECK(cusolverDnDpotrf_bufferSize(ctx_.cusolver(), CUBLAS_FILL_MODE_LOWER, f.cols, L_.data(),
-                                                    f.rows, &w));
+      SOFTINV_GPU_CHECK(cusolverDnDpotrf_bufferSize(ctx_.cusolver(), CUBLAS_FILL_MODE_LOWER, f.cols,
+                                                    L_.data(), f.rows, &w));
       lwork = std::max(lwork, w);
     }
   work_.reserve(static_cast<std::size_t>(lwork));
@@ -192,7 +193,8 @@ void MultifrontalBackend::factor_large_front(std::int32_t s, int info_index) {
   double* Lf = L_.data() + f.x_offset;
   double* Uf = U_.data() + f.u_offset;
   SOFTINV_GPU_CHECK(cudaMemsetAsync(Lf, 0, sizeof(double) * static_cast<std::size_t>(R) * C, stream));
-  if (B > 0) SOFTINV_GPU_CHECK(cudaMemsetAsync(Uf, 0, sizeof(double) * static_cast<std::size_t>(B) * B, stream));
+  if (B > 0)
+    SOFTINV_GPU_CHECK(cudaMemsetAsync(Uf, 0, sizeof(double) * static_cast<std::size_t>(B) * B, stream));
   assemble_front(tables(), s, f, A_.data(), L_.data(), U_.data(), stream);
   SOFTINV_GPU_CHECK(cusolverDnDpotrf(ctx_.cusolver(), CUBLAS_FILL_MODE_LOWER, C, Lf, R, work_.data(),
                                      static_cast<int>(work_.capacity()), info_.data() + info_index));
@@ -201,8 +203,8 @@ void MultifrontalBackend::factor_large_front(std::int32_t s, int info_index) {
   const double minus_one = -1.0;
   SOFTINV_GPU_CHECK(cublasDtrsm(ctx_.cublas(), CUBLAS_SIDE_RIGHT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_T,
                                 CUBLAS_DIAG_NON_UNIT, B, C, &one, Lf, R, Lf + C, R));
-  SOFTINV_GPU_CHECK(cublasDsyrk(ctx_.cublas(), CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N, B, C, &minus_one, Lf + C, R,
-                                &one, Uf, B));
+  SOFTINV_GPU_CHECK(cublasDsyrk(ctx_.cublas(), CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N, B, C, &minus_one, Lf + C,
+                                R, &one, Uf, B));
 }
 
 void MultifrontalBackend::factorize(const SparseMatrix& A) {
@@ -231,8 +233,8 @@ void MultifrontalBackend::record_factor() {
 
 void MultifrontalBackend::check_pivots() {
   const auto count = static_cast<std::size_t>(1 + large_count_);
-  SOFTINV_GPU_CHECK(cudaMemcpyAsync(info_host_.data(), info_.data(), sizeof(int) * count, cudaMemcpyDeviceToHost,
-                                    ctx_.stream()));
+  SOFTINV_GPU_CHECK(cudaMemcpyAsync(info_host_.data(), info_.data(), sizeof(int) * count,
+                                    cudaMemcpyDeviceToHost, ctx_.stream()));
   ctx_.synchronize();
   Index failed = info_host_.data()[0];
   int k = 1;
@@ -240,8 +242,10 @@ void MultifrontalBackend::check_pivots() {
     for (const std::int32_t s : level.large) {
       const int info = info_host_.data()[k++];
       if (info < 0)
-        throw NumericalError(std::string(kName) + ": cuSOLVER potrf rejected argument " + std::to_string(-info));
-      if (info > 0) failed = std::min<Index>(failed, plan_.fronts[static_cast<std::size_t>(s)].first_col + info - 1);
+        throw NumericalError(std::string(kName) + ": cuSOLVER potrf rejected argument " +
+                             std::to_string(-info));
+      if (info > 0)
+        failed = std::min<Index>(failed, plan_.fronts[static_cast<std::size_t>(s)].first_col + info - 1);
     }
   if (failed < n_)
     throw NumericalError(std::string(kName) + ": the system matrix is not positive definite (pivot of DoF " +
@@ -264,8 +268,8 @@ void MultifrontalBackend::forward(double* Z, int m) {
   const double one = 1.0;
   const double zero = 0.0;
   for (const Level& level : levels_) {
-    forward_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count, level.max_small_rows,
-                         L_.data(), Z, ld, m, s);
+    forward_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count,
+                         level.max_small_rows, L_.data(), Z, ld, m, s);
     for (const std::int32_t k : level.large) {
       const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(k)];
       const double* Lf = L_.data() + f.x_offset;
@@ -319,7 +323,8 @@ void MultifrontalBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& 
   reserve_columns(m);
   H_.upload(H, ctx_.stream());
   SOFTINV_GPU_CHECK(cudaMemsetAsync(Z_.data(), 0, sizeof(double) * count, ctx_.stream()));
-  scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), perm_inv_.data(), Z_.data(), n_,
+  scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), perm_inv_.data(), Z_.data(),
+                          n_,
                           ctx_.stream());  // Z = P Hᵀ
   if (forward_graphs_.size() >= kMaxForwardGraphs) forward_graphs_.clear();
   std::unique_ptr<LaunchGraph>& graph = forward_graphs_[static_cast<int>(m)];
@@ -333,7 +338,8 @@ void MultifrontalBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& 
 
 std::unique_ptr<ComplianceBackend> make_multifrontal_backend(const MultifrontalOptions& options) {
   if (options.small_front_rows < 0)  // before any device call
-    throw InvalidArgument(std::string(kName) + ": MultifrontalOptions::small_front_rows: expected 0 or more, got " +
+    throw InvalidArgument(std::string(kName) +
+                          ": MultifrontalOptions::small_front_rows: expected 0 or more, got " +
                           std::to_string(options.small_front_rows));
   return std::make_unique<MultifrontalBackend>(options);
 }

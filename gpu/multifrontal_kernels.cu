@@ -49,7 +49,8 @@ __device__ void gather_small_front(const MultifrontalTables& t, const Multifront
     const int* map = t.parent_rows + c.map_offset;
     const double* Uc = U + c.u_offset;
     for (int q = threadIdx.x / 32; q < uc; q += blockDim.x / 32)  // a warp per column of the child's update
-      for (int p = q + threadIdx.x % 32; p < uc; p += 32) S.at(map[p], map[q]) += Uc[p + static_cast<std::int64_t>(q) * uc];
+      for (int p = q + threadIdx.x % 32; p < uc; p += 32)
+        S.at(map[p], map[q]) += Uc[p + static_cast<std::int64_t>(q) * uc];
     __syncthreads();
   }
 }
@@ -111,8 +112,10 @@ __device__ int factor_diagonal_block(const SharedFront& S, int j0, int nb, doubl
       break;
     }
     const double pivot = sqrt(d);
-    if (lane == jj) a[jj] = pivot;
-    else if (lane > jj) a[jj] /= pivot;
+    if (lane == jj)
+      a[jj] = pivot;
+    else if (lane > jj)
+      a[jj] /= pivot;
 #pragma unroll
     for (int kk = jj + 1; kk < kPanel; ++kk) {
       const double lk = __shfl_sync(0xffffffffU, a[jj], kk);  // L(kk, jj), held by lane kk
@@ -177,8 +180,8 @@ __device__ bool cholesky_small_front(const MultifrontalFront& f, const SharedFro
   return true;
 }
 
-__global__ void factor_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* A,
-                                           double* L, double* U, int* failed_column) {
+__global__ void factor_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list,
+                                           const double* A, double* L, double* U, int* failed_column) {
   extern __shared__ double shared[];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
@@ -189,10 +192,12 @@ __global__ void factor_small_fronts_kernel(MultifrontalTables t, const std::int3
   if (!cholesky_small_front(f, S, failed_column)) return;
   double* Lf = L + f.x_offset;
   for (int j = threadIdx.x / 32; j < C; j += blockDim.x / 32)  // a warp per column
-    for (int i = threadIdx.x % 32; i < R; i += 32) Lf[i + static_cast<std::int64_t>(j) * R] = i >= j ? S.at(i, j) : 0.0;
+    for (int i = threadIdx.x % 32; i < R; i += 32)
+      Lf[i + static_cast<std::int64_t>(j) * R] = i >= j ? S.at(i, j) : 0.0;
   double* Uf = U + f.u_offset;
   for (int q = threadIdx.x / 32; q < B; q += blockDim.x / 32)
-    for (int p = q + threadIdx.x % 32; p < B; p += 32) Uf[p + static_cast<std::int64_t>(q) * B] = S.at(C + p, C + q);
+    for (int p = q + threadIdx.x % 32; p < B; p += 32)
+      Uf[p + static_cast<std::int64_t>(q) * B] = S.at(C + p, C + q);
 }
 
 /// blockIdx.y = 0: A's entries; k > 0: child k − 1's update matrix. Atomic adds: tasks overlap.
@@ -207,7 +212,8 @@ __global__ void assemble_front_kernel(MultifrontalTables t, std::int32_t front, 
   const int start = blockIdx.x * blockDim.x + threadIdx.x;
   const int stride = gridDim.x * blockDim.x;
   if (blockIdx.y == 0) {
-    for (int e = f.entry_begin + start; e < f.entry_end; e += stride) atomicAdd(&Lf[t.entry_target[e]], A[t.entry_source[e]]);
+    for (int e = f.entry_begin + start; e < f.entry_end; e += stride)
+      atomicAdd(&Lf[t.entry_target[e]], A[t.entry_source[e]]);
     return;
   }
   const MultifrontalFront c = t.fronts[t.children[f.child_begin + static_cast<int>(blockIdx.y) - 1]];
@@ -232,16 +238,16 @@ __global__ void assemble_front_kernel(MultifrontalTables t, std::int32_t front, 
 /// (shuffles), then the front's later rows updated and the rows below accumulated; those are added to Z with
 /// atomic adds at the end (fronts of one level may share them). Shared memory: 2 · rows · kForwardChunk
 /// doubles (X and Y), plus the panel's (rows − j0) × kPanel.
-__global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
-                                            double* Z, std::int64_t ldz, int m) {
+__global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list,
+                                            const double* L, double* Z, std::int64_t ldz, int m) {
   extern __shared__ double smem[];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
   const int C = f.cols;
   const int B = R - C;
-  double* X = smem;                    // X[c * C + j]: right-hand side c of the chunk, the front's column j
-  double* Y = X + C * kForwardChunk;   // Y[c * B + k]: what the front subtracts from its row k below
-  double* P = Y + B * kForwardChunk;   // the panel: P[r + (R − j0) · p] = L(j0 + r, j0 + p)
+  double* X = smem;                   // X[c * C + j]: right-hand side c of the chunk, the front's column j
+  double* Y = X + C * kForwardChunk;  // Y[c * B + k]: what the front subtracts from its row k below
+  double* P = Y + B * kForwardChunk;  // the panel: P[r + (R − j0) · p] = L(j0 + r, j0 + p)
   const int c0 = static_cast<int>(blockIdx.y) * kForwardChunk;
   const int mc = min(kForwardChunk, m - c0);
   const double* Lf = L + f.x_offset;
@@ -261,8 +267,10 @@ __global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int
       double v = lane < nb ? X[c * C + j0 + lane] : 0.0;
       for (int r = 0; r < nb; ++r) {
         const double xr = __shfl_sync(0xffffffffU, v, r) / P[r + ld * r];
-        if (lane == r) v = xr;
-        else if (lane > r && lane < nb) v -= P[lane + ld * r] * xr;
+        if (lane == r)
+          v = xr;
+        else if (lane > r && lane < nb)
+          v -= P[lane + ld * r] * xr;
       }
       if (lane < nb) X[c * C + j0 + lane] = v;
     }
@@ -275,8 +283,10 @@ __global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int
       const double* lrow = P + nb + r;  // row j0 + nb + r of the panel
       double acc = 0.0;
       for (int p = 0; p < nb; ++p) acc += lrow[ld * p] * x[p];
-      if (r < w) X[c * C + j0 + nb + r] -= acc;
-      else Y[c * B + r - w] += acc;
+      if (r < w)
+        X[c * C + j0 + nb + r] -= acc;
+      else
+        Y[c * B + r - w] += acc;
     }
   }
   __syncthreads();
@@ -315,7 +325,8 @@ __global__ void backward_fronts_kernel(MultifrontalTables t, const std::int32_t*
   for (int j = C - 1; j >= 0; --j) {
     if (threadIdx.x == 0) xs[j] /= Lf[j + static_cast<std::int64_t>(j) * R];
     __syncthreads();
-    for (int i = threadIdx.x; i < j; i += blockDim.x) xs[i] -= Lf[j + static_cast<std::int64_t>(i) * R] * xs[j];
+    for (int i = threadIdx.x; i < j; i += blockDim.x)
+      xs[i] -= Lf[j + static_cast<std::int64_t>(i) * R] * xs[j];
     __syncthreads();
   }
   for (int j = threadIdx.x; j < C; j += blockDim.x) x[f.first_col + j] = xs[j];
@@ -344,11 +355,12 @@ int prepare_multifrontal_kernels() {
   SOFTINV_GPU_CHECK(cudaFuncGetAttributes(&backward, backward_fronts_kernel));
   cudaFuncAttributes forward{};
   SOFTINV_GPU_CHECK(cudaFuncGetAttributes(&forward, forward_small_fronts_kernel));
-  SOFTINV_GPU_CHECK(cudaFuncSetAttribute(forward_small_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
+  SOFTINV_GPU_CHECK(cudaFuncSetAttribute(forward_small_fronts_kernel,
+                                         cudaFuncAttributeMaxDynamicSharedMemorySize,
                                          optin - static_cast<int>(forward.sharedSizeBytes)));
   const auto usable = static_cast<std::size_t>(optin) - factor.sharedSizeBytes;
-  SOFTINV_GPU_CHECK(cudaFuncSetAttribute(factor_small_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                         static_cast<int>(usable)));
+  SOFTINV_GPU_CHECK(cudaFuncSetAttribute(
+      factor_small_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize, static_cast<int>(usable)));
   SOFTINV_GPU_CHECK(cudaFuncSetAttribute(backward_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
                                          optin - static_cast<int>(backward.sharedSizeBytes)));
   const auto forward_usable = static_cast<std::size_t>(optin) - forward.sharedSizeBytes;
@@ -365,17 +377,19 @@ void factor_small_fronts(const MultifrontalTables& t, const std::int32_t* front_
   check_launch("factor_small_fronts_kernel");
 }
 
-void assemble_front(const MultifrontalTables& t, std::int32_t front, const MultifrontalFront& f, const double* A,
-                    double* L, double* U, cudaStream_t stream) {
+void assemble_front(const MultifrontalTables& t, std::int32_t front, const MultifrontalFront& f,
+                    const double* A, double* L, double* U, cudaStream_t stream) {
   const dim3 grid(kAssembleBlocks, static_cast<unsigned>(1 + f.child_end - f.child_begin));
   assemble_front_kernel<<<grid, kThreads, 0, stream>>>(t, front, A, L, U);
   check_launch("assemble_front_kernel");
 }
 
-void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_rows,
-                          const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream) {
+void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count,
+                          int max_rows, const double* L, double* Z, std::int64_t ldz, int m,
+                          cudaStream_t stream) {
   if (count == 0 || m == 0) return;
-  const dim3 grid(static_cast<unsigned>(count), static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
+  const dim3 grid(static_cast<unsigned>(count),
+                  static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
   const std::size_t bytes = forward_front_bytes(max_rows);
   forward_small_fronts_kernel<<<grid, kThreads, bytes, stream>>>(t, front_list, L, Z, ldz, m);
   check_launch("forward_small_fronts_kernel");

@@ -43,8 +43,9 @@ std::size_t forward_front_bytes(int rows);
 /// (atomic adds: fronts of one level may update the same rows).
 /// @param[in]     max_rows  the largest front in the list (sets the shared memory)
 /// @param[in,out] Z         (n × m, column-major, leading dimension ldz)
-void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_rows,
-                          const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream);
+void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count,
+                          int max_rows, const double* L, double* Z, std::int64_t ldz, int m,
+                          cudaStream_t stream);
 
 /// Z[rows[k], c] −= T[k + c · below] for k < below, c < m (a large front's update, T = L₂₁ X).
 void subtract_rows(const std::int32_t* rows, const double* T, int below, int m, double* Z, std::int64_t ldz,

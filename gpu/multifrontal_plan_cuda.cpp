@@ -91,10 +91,12 @@ void build_fronts(const cholmod_factor& L, MultifrontalPlan& plan, std::vector<s
       throw NumericalError("gpu-multifrontal: supernode " + std::to_string(k) + " updates supernode " +
                            std::to_string(p) + ", expected a later one");
     parent[static_cast<std::size_t>(k)] = p;
-    level[static_cast<std::size_t>(p)] = std::max(level[static_cast<std::size_t>(p)], level[static_cast<std::size_t>(k)] + 1);
+    level[static_cast<std::size_t>(p)] =
+        std::max(level[static_cast<std::size_t>(p)], level[static_cast<std::size_t>(k)] + 1);
   }
   plan.levels.assign(static_cast<std::size_t>(*std::max_element(level.begin(), level.end())) + 1, {});
-  for (std::int32_t k = 0; k < ns; ++k) plan.levels[static_cast<std::size_t>(level[static_cast<std::size_t>(k)])].push_back(k);
+  for (std::int32_t k = 0; k < ns; ++k)
+    plan.levels[static_cast<std::size_t>(level[static_cast<std::size_t>(k)])].push_back(k);
   plan.factor_size = static_cast<std::int64_t>(L.xsize);
   plan.update_size = update;
 }
@@ -113,7 +115,8 @@ void build_children(MultifrontalPlan& plan, const std::vector<std::int32_t>& par
   std::vector<std::int32_t> count(static_cast<std::size_t>(ns) + 1, 0);
   for (const std::int32_t p : parent)
     if (p >= 0) ++count[static_cast<std::size_t>(p) + 1];
-  for (std::int32_t k = 0; k < ns; ++k) count[static_cast<std::size_t>(k) + 1] += count[static_cast<std::size_t>(k)];
+  for (std::int32_t k = 0; k < ns; ++k)
+    count[static_cast<std::size_t>(k) + 1] += count[static_cast<std::size_t>(k)];
   plan.children.assign(static_cast<std::size_t>(count.back()), 0);
   std::vector<std::int32_t> next(count.begin(), count.end() - 1);
   plan.parent_rows.clear();
@@ -195,13 +198,14 @@ namespace {
 
 /// Front f's assembled dense matrix (rows × rows, column-major, lower triangle): A's entries and the
 /// children's update matrices.
-std::vector<double> assemble_front(const MultifrontalPlan& plan, const MultifrontalFront& f, const double* values,
-                                   const std::vector<std::vector<double>>& updates) {
+std::vector<double> assemble_front(const MultifrontalPlan& plan, const MultifrontalFront& f,
+                                   const double* values, const std::vector<std::vector<double>>& updates) {
   const Index R = f.rows;
   std::vector<double> F(static_cast<std::size_t>(R * R), 0.0);
   for (std::int32_t e = f.entry_begin; e < f.entry_end; ++e) {
     const std::int32_t t = plan.entry_target[static_cast<std::size_t>(e)];
-    F[static_cast<std::size_t>(t % f.rows + (t / f.rows) * R)] = values[plan.entry_source[static_cast<std::size_t>(e)]];
+    F[static_cast<std::size_t>(t % f.rows + (t / f.rows) * R)] =
+        values[plan.entry_source[static_cast<std::size_t>(e)]];
   }
   for (std::int32_t k = f.child_begin; k < f.child_end; ++k) {
     const std::int32_t c = plan.children[static_cast<std::size_t>(k)];
@@ -210,7 +214,8 @@ std::vector<double> assemble_front(const MultifrontalPlan& plan, const Multifron
     const std::int32_t* map = plan.parent_rows.data() + fc.map_offset;
     const std::vector<double>& U = updates[static_cast<std::size_t>(c)];
     for (Index q = 0; q < uc; ++q)
-      for (Index p = q; p < uc; ++p) F[static_cast<std::size_t>(map[p] + map[q] * R)] += U[static_cast<std::size_t>(p + q * uc)];
+      for (Index p = q; p < uc; ++p)
+        F[static_cast<std::size_t>(map[p] + map[q] * R)] += U[static_cast<std::size_t>(p + q * uc)];
   }
   return F;
 }
@@ -231,16 +236,20 @@ Index reference_factorize(const MultifrontalPlan& plan, const double* values, st
       for (Index i = j; i < R; ++i) F[static_cast<std::size_t>(i + j * R)] /= pivot;
       for (Index k = j + 1; k < R; ++k)
         for (Index i = k; i < R; ++i)
-          F[static_cast<std::size_t>(i + k * R)] -= F[static_cast<std::size_t>(i + j * R)] * F[static_cast<std::size_t>(k + j * R)];
+          F[static_cast<std::size_t>(i + k * R)] -=
+              F[static_cast<std::size_t>(i + j * R)] * F[static_cast<std::size_t>(k + j * R)];
     }
     for (Index j = 0; j < C; ++j)
-      for (Index i = j; i < R; ++i) L[static_cast<std::size_t>(f.x_offset + i + j * R)] = F[static_cast<std::size_t>(i + j * R)];
+      for (Index i = j; i < R; ++i)
+        L[static_cast<std::size_t>(f.x_offset + i + j * R)] = F[static_cast<std::size_t>(i + j * R)];
     std::vector<double>& U = updates[s];
     U.assign(static_cast<std::size_t>(B * B), 0.0);
     for (Index q = 0; q < B; ++q)
-      for (Index p = q; p < B; ++p) U[static_cast<std::size_t>(p + q * B)] = F[static_cast<std::size_t>(C + p + (C + q) * R)];
+      for (Index p = q; p < B; ++p)
+        U[static_cast<std::size_t>(p + q * B)] = F[static_cast<std::size_t>(C + p + (C + q) * R)];
     for (std::int32_t k = f.child_begin; k < f.child_end; ++k)
-      std::vector<double>().swap(updates[static_cast<std::size_t>(plan.children[static_cast<std::size_t>(k)])]);
+      std::vector<double>().swap(
+          updates[static_cast<std::size_t>(plan.children[static_cast<std::size_t>(k)])]);
   }
   return plan.n;
 }
@@ -254,7 +263,8 @@ void reference_forward(const MultifrontalPlan& plan, const std::vector<double>& 
       double* z = Z + c * n;
       for (Index j = 0; j < C; ++j) {
         const double x = z[f.first_col + j] /= Lf[j + j * R];
-        for (Index i = j + 1; i < R; ++i) z[plan.row_index[static_cast<std::size_t>(f.row_offset + i)]] -= Lf[i + j * R] * x;
+        for (Index i = j + 1; i < R; ++i)
+          z[plan.row_index[static_cast<std::size_t>(f.row_offset + i)]] -= Lf[i + j * R] * x;
       }
     }
   }
@@ -267,7 +277,8 @@ void reference_backward(const MultifrontalPlan& plan, const std::vector<double>&
     const Index R = f.rows, C = f.cols;
     for (Index j = C - 1; j >= 0; --j) {
       double v = x[f.first_col + j];
-      for (Index i = j + 1; i < R; ++i) v -= Lf[i + j * R] * x[plan.row_index[static_cast<std::size_t>(f.row_offset + i)]];
+      for (Index i = j + 1; i < R; ++i)
+        v -= Lf[i + j * R] * x[plan.row_index[static_cast<std::size_t>(f.row_offset + i)]];
       x[f.first_col + j] = v / Lf[j + j * R];
     }
   }

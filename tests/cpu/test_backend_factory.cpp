@@ -15,7 +15,8 @@ namespace backend_factory_test {
 namespace {
 
 TEST(BackendFactory, NamesRoundTripAndUnknownNamesAreRejected) {
-  for (const char* name : {"cpu-ref", "cpu", "gpu-sparse", "gpu-dense", "gpu-cudss", "gpu-multifrontal", "auto"})
+  for (const char* name :
+       {"cpu-ref", "cpu", "gpu-sparse", "gpu-dense", "gpu-cudss", "gpu-multifrontal", "auto"})
     EXPECT_EQ(backend_kind_name(parse_backend_kind(name)), name);
   try {
     (void)parse_backend_kind("gpu");

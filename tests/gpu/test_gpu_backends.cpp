@@ -1,6 +1,7 @@
 /// @file test_gpu_backends.cpp
-/// gpu-sparse, gpu-dense, gpu-multifrontal and (when built with cuDSS) gpu-cudss against cpu-ref, W's invariants, factor reuse, and bad input. Every test that
-/// needs a device skips where none is found (this is the case in CI); the no-device path is tested there.
+/// gpu-sparse, gpu-dense, gpu-multifrontal and (when built with cuDSS) gpu-cudss against cpu-ref, W's
+/// invariants, factor reuse, and bad input. Every test that needs a device skips where none is found (this is
+/// the case in CI); the no-device path is tested there.
 
 #include <gtest/gtest.h>
 
@@ -42,7 +43,8 @@ std::unique_ptr<ComplianceBackend> make_gpu(BackendKind kind) {
   switch (kind) {
     case BackendKind::GpuSparse: return gpu::make_sparse_backend();
     case BackendKind::GpuCudss: return gpu::make_cudss_backend();
-    case BackendKind::GpuMultifrontal: return gpu::make_multifrontal_backend();
+    case BackendKind::GpuMultifrontal:
+      return gpu::make_multifrontal_backend();
     default: return gpu::make_dense_backend();
   }
 }

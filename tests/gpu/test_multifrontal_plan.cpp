@@ -64,7 +64,8 @@ TEST(MultifrontalPlan, TablesPlaceEveryEntryOnceAndNestChildren) {
           EXPECT_LT(plan.parent_rows[static_cast<std::size_t>(fc.map_offset + r - 1)],
                     plan.parent_rows[static_cast<std::size_t>(fc.map_offset + r)]);
         if (fc.rows > fc.cols) {
-          EXPECT_LT(plan.parent_rows[static_cast<std::size_t>(fc.map_offset + fc.rows - fc.cols - 1)], f.rows);
+          EXPECT_LT(plan.parent_rows[static_cast<std::size_t>(fc.map_offset + fc.rows - fc.cols - 1)],
+                    f.rows);
         }
       }
     }
@@ -97,7 +98,8 @@ TEST(MultifrontalPlan, ReferenceFactorSolvesLikeCpuRef) {
     // W = Zᵀ Z, Z = L⁻¹ P Hᵀ.
     Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n, H.rows());
     for (Index r = 0; r < H.outerSize(); ++r)
-      for (SparseRowMatrix::InnerIterator it(H, r); it; ++it) Z(plan.perm_inv[static_cast<std::size_t>(it.col())], r) = it.value();
+      for (SparseRowMatrix::InnerIterator it(H, r); it; ++it)
+        Z(plan.perm_inv[static_cast<std::size_t>(it.col())], r) = it.value();
     gpu::reference_forward(plan, L, Z.data(), H.rows());
     EXPECT_LT(relative_error(Z.transpose() * Z, expected.W), kEquivalenceTol);
   }
