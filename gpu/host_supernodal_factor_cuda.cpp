@@ -6,10 +6,10 @@
 
 #include <cholmod.h>
 
-#include <limits>
 #include <string>
 
 #include "core/errors.hpp"
+#include "gpu/cholmod_permutation.hpp"
 
 namespace softinv::gpu {
 
@@ -108,16 +108,9 @@ FactorPattern HostSupernodalFactor::analyze(const SparseMatrix& A) {
   const cholmod_factor& L = *impl_->L;
   if (L.is_super == 0)
     throw NumericalError("gpu-sparse: expected a supernodal CHOLMOD analysis, got a simplicial one");
-  if (L.xsize > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-    throw InvalidArgument("gpu-sparse: expected a factor of fewer than 2^31 values (32-bit indices), got " +
-                          std::to_string(L.xsize));
   FactorPattern f;
   f.n = A.rows();
-  const auto* perm = static_cast<const int*>(L.Perm);
-  f.perm.assign(perm, perm + f.n);
-  f.perm_inv.resize(f.perm.size());
-  for (std::size_t i = 0; i < f.perm.size(); ++i)
-    f.perm_inv[static_cast<std::size_t>(f.perm[i])] = static_cast<std::int32_t>(i);
+  cholmod_permutation(L, "gpu-sparse", f.perm, f.perm_inv);
   f.supernodal_size = L.xsize;
   build_csc(L, f);
   build_csr(f);

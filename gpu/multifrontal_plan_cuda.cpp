@@ -8,11 +8,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <string>
 
 #include "core/errors.hpp"
 #include "cpu/cholmod_settings.hpp"
+#include "gpu/cholmod_permutation.hpp"
 
 namespace softinv::gpu {
 
@@ -177,16 +177,9 @@ MultifrontalPlan make_multifrontal_plan(const SparseMatrix& A) {
                           std::to_string(A.rows()) + " × " + std::to_string(A.cols()));
   const SymbolicFactor symbolic(A);
   const cholmod_factor& L = symbolic.get();
-  if (L.xsize > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-    throw InvalidArgument("gpu-multifrontal: expected a factor of fewer than 2^31 values, got " +
-                          std::to_string(L.xsize));
   MultifrontalPlan plan;
   plan.n = A.rows();
-  const auto* perm = static_cast<const int*>(L.Perm);
-  plan.perm.assign(perm, perm + plan.n);
-  plan.perm_inv.resize(plan.perm.size());
-  for (std::size_t i = 0; i < plan.perm.size(); ++i)
-    plan.perm_inv[static_cast<std::size_t>(plan.perm[i])] = static_cast<std::int32_t>(i);
+  cholmod_permutation(L, "gpu-multifrontal", plan.perm, plan.perm_inv);
   std::vector<std::int32_t> parent;
   build_fronts(L, plan, parent);
   build_children(plan, parent);
