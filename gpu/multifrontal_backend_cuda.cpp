@@ -105,8 +105,8 @@ class MultifrontalBackend final : public ComplianceBackend {
   DeviceBuffer<std::int32_t> row_index_, entry_source_, entry_target_, children_, parent_rows_, level_fronts_;
   DeviceBuffer<std::int32_t> perm_inv_;
   DeviceBuffer<double> A_, L_, U_, work_, T_, Z_, vec_, W_device_;
-  DeviceBuffer<int>
-      info_;  // [0]: the first failed column of the small fronts; [1 + k]: large front k's potrf
+  // [0]: the first failed column of the small fronts; [1 + k]: large front k's potrf info
+  DeviceBuffer<int> info_;
   PinnedBuffer<int> info_host_;
   PinnedBuffer<double> vec_host_, W_host_;
   DeviceCsr H_;
@@ -147,6 +147,7 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
   const auto start = std::chrono::steady_clock::now();
   check_system_matrix(A, kName);
   n_ = 0;
+  nnz_A_ = 0;  // until the analysis is complete, factorize() refuses every matrix
   factorized_ = false;
   reset_graphs();
   reserved_columns_ = 0;
