@@ -57,13 +57,14 @@ std::unique_ptr<ComplianceBackend> make_cudss_backend(const CudssOptions& option
 struct MultifrontalOptions {
   /// Fronts of at most this many rows are factorised in shared memory, one block each, a level of them per
   /// launch; larger ones by cuSOLVER potrf and cuBLAS trsm / syrk. 0: as many as one block's shared memory
-  /// holds (240 on an H100); fewer send more fronts to the libraries (the tests cover both paths so).
+  /// holds (about 240 on an H100 or H200); fewer send more fronts to the libraries (the tests cover both
+  /// paths so).
   int small_front_rows = 0;
 };
 
 /// A multifrontal sparse Cholesky of our own on the device (CHOLMOD's symbolic analysis on the host, once
 /// per pattern), Z = L⁻¹ P Hᵀ level by level and W = Zᵀ Z by a cuBLAS SYRK; needs no cuDSS. Throws
-/// InvalidArgument for small_front_rows < 0 or above the device's limit ("expected 0..240 on this device,
+/// InvalidArgument for small_front_rows < 0 or above the device's limit ("expected 0..N on this device,
 /// got 500").
 std::unique_ptr<ComplianceBackend> make_multifrontal_backend(const MultifrontalOptions& options = {});
 

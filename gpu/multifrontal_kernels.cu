@@ -1,7 +1,7 @@
 /// @file multifrontal_kernels.cu
 /// gpu-multifrontal's kernels; see multifrontal_kernels.hpp. A small front lives in shared memory as its
-/// packed lower triangle (column j holds rows j .. rows − 1), so that a front of up to 240 rows fits the
-/// 227 KiB of an H100 or H200 block.
+/// packed lower triangle (column j holds rows j .. rows − 1), so that a front of up to about 240 rows fits
+/// the 227 KiB of an H100 or H200 block.
 
 #include <algorithm>
 
