@@ -270,16 +270,16 @@ std::vector<std::pair<std::string, softinv::gpu::CudssOptions>> cudss_variants()
   return v;
 }
 
-void register_cudss_variants() {
+/// Registers `<prefix>/<scene>/<variant>` for every scene and variant: the 60k and 20k boxes 10 iterations,
+/// the others for 0.3 s.
+void register_variants(const std::string& prefix, BackendKind kind,
+                       const std::vector<std::pair<std::string, BackendMaker>>& variants) {
   for (const char* scene_name : {"TrunkAndCup", "Box6k", "Box20k", "Box60k"}) {
     const bool large = std::string(scene_name) == "Box60k" || std::string(scene_name) == "Box20k";
-    for (const auto& [variant, options] : cudss_variants()) {
-      const std::string name = std::string("Cudss/") + scene_name + "/" + variant;
-      const BackendMaker make = [options = options](Index /*dofs*/) {
-        return softinv::gpu::make_cudss_backend(options);
-      };
-      auto* b = benchmark::RegisterBenchmark(name.c_str(), [scene_name, make](benchmark::State& state) {
-        bench_step(state, scene_name, BackendKind::GpuCudss, make, false);
+    for (const auto& [variant, make] : variants) {
+      const std::string name = prefix + "/" + scene_name + "/" + variant;
+      auto* b = benchmark::RegisterBenchmark(name.c_str(), [scene_name, kind, make = make](benchmark::State& state) {
+        bench_step(state, scene_name, kind, make, false);
       });
       b->Unit(benchmark::kMillisecond)->UseRealTime();
       if (large) {
@@ -291,30 +291,27 @@ void register_cudss_variants() {
   }
 }
 
+void register_cudss_variants() {
+  std::vector<std::pair<std::string, BackendMaker>> variants;
+  for (const auto& [variant, options] : cudss_variants())
+    variants.emplace_back(variant, [options = options](Index /*dofs*/) {
+      return softinv::gpu::make_cudss_backend(options);
+    });
+  register_variants("Cudss", BackendKind::GpuCudss, variants);
+}
+
 /// gpu-multifrontal with fewer fronts in shared memory (the rest through cuSOLVER and cuBLAS): where the
 /// split between the two paths pays.
 void register_multifrontal_variants() {
-  for (const char* scene_name : {"TrunkAndCup", "Box6k", "Box20k", "Box60k"}) {
-    const bool large = std::string(scene_name) == "Box60k" || std::string(scene_name) == "Box20k";
-    for (const int rows : {32, 128}) {
-      const std::string name =
-          std::string("Multifrontal/") + scene_name + "/small_front_rows:" + std::to_string(rows);
-      softinv::gpu::MultifrontalOptions options;
-      options.small_front_rows = rows;
-      const BackendMaker make = [options](Index /*dofs*/) {
-        return softinv::gpu::make_multifrontal_backend(options);
-      };
-      auto* b = benchmark::RegisterBenchmark(name.c_str(), [scene_name, make](benchmark::State& state) {
-        bench_step(state, scene_name, BackendKind::GpuMultifrontal, make, false);
-      });
-      b->Unit(benchmark::kMillisecond)->UseRealTime();
-      if (large) {
-        b->Iterations(10);
-      } else {
-        b->MinTime(0.3);
-      }
-    }
+  std::vector<std::pair<std::string, BackendMaker>> variants;
+  for (const int rows : {32, 128}) {
+    softinv::gpu::MultifrontalOptions options;
+    options.small_front_rows = rows;
+    variants.emplace_back("small_front_rows:" + std::to_string(rows), [options](Index /*dofs*/) {
+      return softinv::gpu::make_multifrontal_backend(options);
+    });
   }
+  register_variants("Multifrontal", BackendKind::GpuMultifrontal, variants);
 }
 
 }  // namespace

@@ -246,9 +246,9 @@ void CudssBackend::analyze(const SparseMatrix& A) {
   n_ = A.rows();
   nnz_A_ = A.nonZeros();
   nnz_lower_ = static_cast<Index>(L.col.size());
-  row_ptr_.upload(L.row_ptr.data(), L.row_ptr.size(), s);
-  col_.upload(L.col.data(), L.col.size(), s);
-  source_.upload(L.source.data(), L.source.size(), s);
+  row_ptr_.upload(L.row_ptr, s);
+  col_.upload(L.col, s);
+  source_.upload(L.source, s);
   values_lower_.reserve(L.col.size());
   if (host_gather_) {
     source_host_ = L.source;

@@ -3,8 +3,10 @@
 /// Owning buffers of device memory and of page-locked host memory. They grow (reallocate) only when asked
 /// for more than they hold, so a time step whose sizes do not grow allocates nothing.
 
+#include <algorithm>
 #include <cstddef>
 #include <utility>
+#include <vector>
 
 #include "gpu/cuda_check.hpp"
 
@@ -39,6 +41,13 @@ class DeviceBuffer {
   void upload(const T* src, std::size_t count, cudaStream_t stream) {
     reserve(count);
     SOFTINV_GPU_CHECK(cudaMemcpyAsync(data_, src, count * sizeof(T), cudaMemcpyHostToDevice, stream));
+  }
+
+  /// Asynchronous copy of `src` on `stream`. An empty `src` still leaves a valid (one-element) allocation,
+  /// so that kernels can be given the pointer. `src` must outlive the copy.
+  void upload(const std::vector<T>& src, cudaStream_t stream) {
+    reserve(std::max<std::size_t>(src.size(), 1));
+    if (!src.empty()) upload(src.data(), src.size(), stream);
   }
 
  private:

@@ -25,9 +25,6 @@ class LaunchGraph {
   /// Forgets the graph (the pointers or sizes it captured changed).
   void reset() noexcept;
 
-  /// False once a capture failed: the launches then run directly.
-  [[nodiscard]] bool captured() const { return exec_ != nullptr; }
-
  private:
   cudaGraphExec_t exec_ = nullptr;
   bool capture_failed_ = false;

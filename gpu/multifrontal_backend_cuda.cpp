@@ -44,12 +44,6 @@ struct Level {
   std::vector<std::int32_t> large;  ///< the large fronts
 };
 
-template <typename T>
-void upload_vector(DeviceBuffer<T>& dst, const std::vector<T>& src, cudaStream_t stream) {
-  dst.reserve(std::max<std::size_t>(src.size(), 1));  // a valid pointer for the kernels, even when empty
-  if (!src.empty()) dst.upload(src.data(), src.size(), stream);
-}
-
 class MultifrontalBackend final : public ComplianceBackend {
  public:
   explicit MultifrontalBackend(const MultifrontalOptions& options) {
@@ -140,7 +134,7 @@ void MultifrontalBackend::build_levels() {
     large_count_ += static_cast<int>(level.large.size());
     levels_.push_back(std::move(level));
   }
-  upload_vector(level_fronts_, all, ctx_.stream());
+  level_fronts_.upload(all, ctx_.stream());
 }
 
 void MultifrontalBackend::analyze(const SparseMatrix& A) {
@@ -153,13 +147,13 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
   reserved_columns_ = 0;
   plan_ = make_multifrontal_plan(A);
   const cudaStream_t s = ctx_.stream();
-  upload_vector(fronts_, plan_.fronts, s);
-  upload_vector(row_index_, plan_.row_index, s);
-  upload_vector(entry_source_, plan_.entry_source, s);
-  upload_vector(entry_target_, plan_.entry_target, s);
-  upload_vector(children_, plan_.children, s);
-  upload_vector(parent_rows_, plan_.parent_rows, s);
-  upload_vector(perm_inv_, plan_.perm_inv, s);
+  fronts_.upload(plan_.fronts, s);
+  row_index_.upload(plan_.row_index, s);
+  entry_source_.upload(plan_.entry_source, s);
+  entry_target_.upload(plan_.entry_target, s);
+  children_.upload(plan_.children, s);
+  parent_rows_.upload(plan_.parent_rows, s);
+  perm_inv_.upload(plan_.perm_inv, s);
   build_levels();
   L_.reserve(static_cast<std::size_t>(plan_.factor_size));
   U_.reserve(static_cast<std::size_t>(std::max<std::int64_t>(plan_.update_size, 1)));
@@ -168,7 +162,6 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
   info_host_.reserve(static_cast<std::size_t>(1 + large_count_));
   vec_.reserve(static_cast<std::size_t>(A.rows()));
   vec_host_.reserve(static_cast<std::size_t>(A.rows()));
-  n_ = A.rows();
   reserve_columns(1);
   int lwork = 1;
   for (const Level& level : levels_)
@@ -181,6 +174,7 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
     }
   work_.reserve(static_cast<std::size_t>(lwork));
   ctx_.synchronize();  // the host vectors must outlive their copies
+  n_ = A.rows();
   nnz_A_ = A.nonZeros();
   timings_.analyze_ms = elapsed_ms(start);
 }
@@ -256,7 +250,7 @@ void MultifrontalBackend::check_pivots() {
 void MultifrontalBackend::reserve_columns(Index m) {
   if (m <= reserved_columns_) return;
   const Index columns = (m + kColumnReserve - 1) / kColumnReserve * kColumnReserve;
-  Z_.reserve(static_cast<std::size_t>(n_ * columns));
+  Z_.reserve(static_cast<std::size_t>(plan_.n * columns));
   T_.reserve(static_cast<std::size_t>(std::max(max_large_below_, 1)) * static_cast<std::size_t>(columns));
   reserved_columns_ = columns;
   forward_graphs_.clear();  // they hold the old pointers

@@ -28,7 +28,6 @@ struct MultifrontalPlan {
   std::vector<std::vector<std::int32_t>> levels;  ///< fronts by level, leaves first
   std::int64_t factor_size = 0;                   ///< values of L (CHOLMOD's supernodal layout)
   std::int64_t update_size = 0;                   ///< values of all update matrices
-  double flops = 0.0;                             ///< of the numeric factorisation
 };
 
 /// Analyses A's pattern. Throws NumericalError if CHOLMOD fails, InvalidArgument for a factor too large

@@ -81,7 +81,6 @@ void build_fronts(const cholmod_factor& L, MultifrontalPlan& plan, std::vector<s
     const std::int64_t below = f.rows - f.cols;
     update += below * below;
     std::fill(col_front.begin() + f.first_col, col_front.begin() + f.first_col + f.cols, k);
-    plan.flops += std::pow(f.cols, 3) / 3.0 + static_cast<double>(below) * f.cols * (f.cols + below);
   }
   for (std::int32_t k = 0; k < ns; ++k) {  // children precede their parent (CHOLMOD's postorder)
     const MultifrontalFront& f = plan.fronts[static_cast<std::size_t>(k)];

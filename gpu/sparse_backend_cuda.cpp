@@ -27,11 +27,6 @@ constexpr const char* kSparseName = "gpu-sparse";
 /// constraint rows re-runs the (costly) analysis only when it crosses a multiple.
 constexpr Index kColumnGranularity = 32;
 
-template <typename T>
-void upload_vector(DeviceBuffer<T>& dst, const std::vector<T>& src, cudaStream_t stream) {
-  dst.upload(src.data(), src.size(), stream);
-}
-
 class SparseBackend final : public ComplianceBackend {
  public:
   [[nodiscard]] std::string name() const override { return kSparseName; }
@@ -81,13 +76,13 @@ void SparseBackend::analyze(const SparseMatrix& A) {
   const FactorPattern f = host_factor_.analyze(A);
   const cudaStream_t s = ctx_.stream();
   nnz_L_ = static_cast<Index>(f.csc_row.size());
-  upload_vector(csc_source_, f.csc_source, s);
-  upload_vector(csr_source_, f.csr_source, s);
-  upload_vector(lower_row_ptr_, f.csr_row_ptr, s);
-  upload_vector(lower_col_, f.csr_col, s);
-  upload_vector(upper_row_ptr_, f.csc_col_ptr, s);
-  upload_vector(upper_col_, f.csc_row, s);
-  upload_vector(perm_inv_, f.perm_inv, s);
+  csc_source_.upload(f.csc_source, s);
+  csr_source_.upload(f.csr_source, s);
+  lower_row_ptr_.upload(f.csr_row_ptr, s);
+  lower_col_.upload(f.csr_col, s);
+  upper_row_ptr_.upload(f.csc_col_ptr, s);
+  upper_col_.upload(f.csc_row, s);
+  perm_inv_.upload(f.perm_inv, s);
   supernodal_.reserve(f.supernodal_size);
   lower_values_.reserve(static_cast<std::size_t>(nnz_L_));
   upper_values_.reserve(static_cast<std::size_t>(nnz_L_));

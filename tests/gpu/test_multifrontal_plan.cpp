@@ -70,7 +70,6 @@ TEST(MultifrontalPlan, TablesPlaceEveryEntryOnceAndNestChildren) {
       }
     }
     EXPECT_EQ(factor_size, plan.factor_size);
-    EXPECT_GT(plan.flops, 0.0);
   }
 }
 
