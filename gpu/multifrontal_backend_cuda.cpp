@@ -31,7 +31,8 @@ constexpr const char* kName = "gpu-multifrontal";
 /// Columns of Z and of the large fronts' update buffer are reserved in multiples of this, so that their
 /// device pointers, which the captured graphs hold, change only when W's row count crosses a multiple.
 constexpr Index kColumnReserve = 64;
-/// At most this many forward-solve graphs (one per row count m) are kept; past it they are all dropped.
+/// At most this many forward-solve graphs (one per row count rounded up to kForwardChunk) are kept; past it
+/// they are all dropped.
 constexpr std::size_t kMaxForwardGraphs = 32;
 
 /// One level of the plan: its fronts in `level_fronts_` from `begin`, the small ones first.
@@ -105,7 +106,7 @@ class MultifrontalBackend final : public ComplianceBackend {
   PinnedBuffer<double> vec_host_, W_host_;
   DeviceCsr H_;
   LaunchGraph factor_graph_, solve_graph_;
-  std::map<int, std::unique_ptr<LaunchGraph>> forward_graphs_;  // by row count m
+  std::map<int, std::unique_ptr<LaunchGraph>> forward_graphs_;  // by padded row count
   Index reserved_columns_ = 0;
 };
 
@@ -314,17 +315,21 @@ void MultifrontalBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& 
     W.resize(0, 0);
     return;
   }
-  const auto count = static_cast<std::size_t>(n_) * static_cast<std::size_t>(m);
-  reserve_columns(m);
+  // The forward solve runs on m rounded up to whole chunks of kForwardChunk columns (the extra ones zero, so
+  // their solution is zero and SYRK leaves them out): one graph serves every row count of a chunk, which
+  // matters in the simulation, where the number of contact rows changes from step to step.
+  const Index padded = (m + kForwardChunk - 1) / kForwardChunk * kForwardChunk;
+  const auto count = static_cast<std::size_t>(n_) * static_cast<std::size_t>(padded);
+  reserve_columns(padded);
   H_.upload(H, ctx_.stream());
   SOFTINV_GPU_CHECK(cudaMemsetAsync(Z_.data(), 0, sizeof(double) * count, ctx_.stream()));
   scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), perm_inv_.data(), Z_.data(),
                           n_,
                           ctx_.stream());  // Z = P Hᵀ
   if (forward_graphs_.size() >= kMaxForwardGraphs) forward_graphs_.clear();
-  std::unique_ptr<LaunchGraph>& graph = forward_graphs_[static_cast<int>(m)];
+  std::unique_ptr<LaunchGraph>& graph = forward_graphs_[static_cast<int>(padded)];
   if (graph == nullptr) graph = std::make_unique<LaunchGraph>();
-  graph->run(ctx_.stream(), [this, m] { forward(Z_.data(), static_cast<int>(m)); });  // Z = L⁻¹ P Hᵀ
+  graph->run(ctx_.stream(), [this, padded] { forward(Z_.data(), static_cast<int>(padded)); });  // Z = L⁻¹ P Hᵀ
   syrk_to_host(ctx_, Z_.data(), n_, m, n_, W_device_, W_host_, W);
   timings_.compliance_ms = elapsed_ms(start);
 }
