@@ -363,7 +363,7 @@ __global__ void subtract_rows_kernel(const std::int32_t* rows, const double* T, 
   if (e >= static_cast<std::int64_t>(below) * m) return;
   const int k = static_cast<int>(e % below);
   const std::int64_t c = e / below;
-  Z[rows[k] + c * ldz] -= T[e];
+  atomicAdd(&Z[rows[k] + c * ldz], -T[e]);  // large fronts of one level run side by side
 }
 
 /// The sum of `v` over the warp, in every lane.
