@@ -278,9 +278,10 @@ void register_variants(const std::string& prefix, BackendKind kind,
     const bool large = std::string(scene_name) == "Box60k" || std::string(scene_name) == "Box20k";
     for (const auto& [variant, make] : variants) {
       const std::string name = prefix + "/" + scene_name + "/" + variant;
-      auto* b = benchmark::RegisterBenchmark(name.c_str(), [scene_name, kind, make = make](benchmark::State& state) {
-        bench_step(state, scene_name, kind, make, false);
-      });
+      auto* b = benchmark::RegisterBenchmark(name.c_str(),
+                                             [scene_name, kind, make = make](benchmark::State& state) {
+                                               bench_step(state, scene_name, kind, make, false);
+                                             });
       b->Unit(benchmark::kMillisecond)->UseRealTime();
       if (large) {
         b->Iterations(10);
@@ -294,9 +295,8 @@ void register_variants(const std::string& prefix, BackendKind kind,
 void register_cudss_variants() {
   std::vector<std::pair<std::string, BackendMaker>> variants;
   for (const auto& [variant, options] : cudss_variants())
-    variants.emplace_back(variant, [options = options](Index /*dofs*/) {
-      return softinv::gpu::make_cudss_backend(options);
-    });
+    variants.emplace_back(
+        variant, [options = options](Index /*dofs*/) { return softinv::gpu::make_cudss_backend(options); });
   register_variants("Cudss", BackendKind::GpuCudss, variants);
 }
 

@@ -110,7 +110,7 @@ class MultifrontalBackend final : public ComplianceBackend {
   DeviceBuffer<std::int32_t> row_index_, entry_source_, entry_target_, children_, parent_rows_, level_fronts_;
   DeviceBuffer<std::int32_t> perm_inv_;
   DeviceBuffer<double> A_, L_, U_, Z_, vec_, W_device_;
-  std::unique_ptr<StreamBranches> branches_;  // none where no level has two large fronts
+  std::unique_ptr<StreamBranches> branches_;    // none where no level has two large fronts
   std::vector<DeviceBuffer<double>> work_, T_;  // a lane's potrf workspace and large-front product
   // [0]: the first failed column of the small fronts; [1 + k]: large front k's potrf info
   DeviceBuffer<int> info_;
@@ -313,8 +313,8 @@ void MultifrontalBackend::forward_large_front(std::int32_t s, double* Z, int m, 
   SOFTINV_GPU_CHECK(cublasDtrsm(ctx.cublas(), CUBLAS_SIDE_LEFT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N,
                                 CUBLAS_DIAG_NON_UNIT, f.cols, m, &one, Lf, f.rows, Z + f.first_col, ld));
   if (B == 0) return;
-  SOFTINV_GPU_CHECK(cublasDgemm(ctx.cublas(), CUBLAS_OP_N, CUBLAS_OP_N, B, m, f.cols, &one, Lf + f.cols, f.rows,
-                                Z + f.first_col, ld, &zero, T, B));
+  SOFTINV_GPU_CHECK(cublasDgemm(ctx.cublas(), CUBLAS_OP_N, CUBLAS_OP_N, B, m, f.cols, &one, Lf + f.cols,
+                                f.rows, Z + f.first_col, ld, &zero, T, B));
   subtract_rows(row_index_.data() + f.row_offset + f.cols, T, B, m, Z, ld, ctx.stream());
 }
 
@@ -366,7 +366,8 @@ void MultifrontalBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& 
   if (forward_graphs_.size() >= kMaxForwardGraphs) forward_graphs_.clear();
   std::unique_ptr<LaunchGraph>& graph = forward_graphs_[static_cast<int>(padded)];
   if (graph == nullptr) graph = std::make_unique<LaunchGraph>();
-  graph->run(ctx_.stream(), [this, padded] { forward(Z_.data(), static_cast<int>(padded)); });  // Z = L⁻¹ P Hᵀ
+  graph->run(ctx_.stream(),
+             [this, padded] { forward(Z_.data(), static_cast<int>(padded)); });  // Z = L⁻¹ P Hᵀ
   syrk_to_host(ctx_, Z_.data(), n_, m, n_, W_device_, W_host_, W);
   timings_.compliance_ms = elapsed_ms(start);
 }

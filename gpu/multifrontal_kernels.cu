@@ -127,7 +127,8 @@ __device__ void trailing_update(const SharedFront& S, int j0, int j1) {
 /// the reciprocals of its diagonal to Dinv.
 /// Not inlined: its two inlined copies (prologue and look-ahead) made the kernel spill at 128 registers.
 /// @return the first column whose pivot is not positive, or −1 (the same in every lane)
-__device__ __noinline__ int factor_diagonal_block(const SharedFront& S, int j0, int nb, double* D, double* Dinv) {
+__device__ __noinline__ int factor_diagonal_block(const SharedFront& S, int j0, int nb, double* D,
+                                                  double* Dinv) {
   const int lane = static_cast<int>(threadIdx.x % 32);
   __syncwarp();  // the warp's own updates of the block are visible
   double a[kPanel];
@@ -217,8 +218,9 @@ __device__ bool cholesky_small_front(const MultifrontalFront& f, const SharedFro
   return true;
 }
 
-__global__ void __launch_bounds__(kMaxThreads) factor_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list,
-                                           const double* A, double* L, double* U, int* failed_column) {
+__global__ void __launch_bounds__(kMaxThreads)
+    factor_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* A,
+                               double* L, double* U, int* failed_column) {
   extern __shared__ double shared[];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
@@ -280,8 +282,8 @@ constexpr int kForwardCarry = 4;
 /// at the end (fronts of one level may share them). Shared memory: 2 · rows · kForwardChunk doubles (X and
 /// Y), plus the panel's (rows − j0) × kPanel.
 __global__ void __launch_bounds__(kMaxThreads)
-    forward_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L, double* Z,
-                                std::int64_t ldz, int m) {
+    forward_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
+                                double* Z, std::int64_t ldz, int m) {
   extern __shared__ double smem[];
   __shared__ double Pinv[kPanel];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
@@ -478,8 +480,8 @@ int prepare_multifrontal_kernels() {
 void factor_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_rows,
                          const double* A, double* L, double* U, int* failed_column, cudaStream_t stream) {
   if (count == 0) return;
-  factor_small_fronts_kernel<<<count, threads_for(count), small_front_bytes(max_rows), stream>>>(t, front_list, A, L, U,
-                                                                                       failed_column);
+  factor_small_fronts_kernel<<<count, threads_for(count), small_front_bytes(max_rows), stream>>>(
+      t, front_list, A, L, U, failed_column);
   check_launch("factor_small_fronts_kernel");
 }
 
@@ -497,7 +499,8 @@ void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front
   const dim3 grid(static_cast<unsigned>(count),
                   static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
   const std::size_t bytes = forward_front_bytes(max_rows);
-  forward_small_fronts_kernel<<<grid, threads_for(static_cast<long long>(grid.x) * grid.y), bytes, stream>>>(t, front_list, L, Z, ldz, m);
+  forward_small_fronts_kernel<<<grid, threads_for(static_cast<long long>(grid.x) * grid.y), bytes, stream>>>(
+      t, front_list, L, Z, ldz, m);
   check_launch("forward_small_fronts_kernel");
 }
 
@@ -513,8 +516,8 @@ void subtract_rows(const std::int32_t* rows, const double* T, int below, int m, 
 void backward_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,
                      const double* L, double* x, cudaStream_t stream) {
   if (count == 0) return;
-  backward_fronts_kernel<<<count, threads_for(count), sizeof(double) * static_cast<std::size_t>(max_cols), stream>>>(
-      t, front_list, L, x);
+  backward_fronts_kernel<<<count, threads_for(count), sizeof(double) * static_cast<std::size_t>(max_cols),
+                           stream>>>(t, front_list, L, x);
   check_launch("backward_fronts_kernel");
 }
 
