@@ -4,7 +4,8 @@
 /// factorised level by level, leaves first: the small ones of a level in one launch, one block each in shared
 /// memory (multifrontal_kernels.hpp); the large ones by one assembly launch and cuSOLVER potrf, cuBLAS trsm
 /// and syrk each. Z = L⁻¹ P Hᵀ by the same levels (the small fronts' blocks, cuBLAS trsm and gemm for the
-/// large ones), W = Zᵀ Z by one SYRK. Only A's values, H, W and the vectors cross the bus.
+/// large ones), W = Zᵀ Z by one SYRK. The large fronts of a level run on side streams (stream_branches.hpp),
+/// a few at a time. Only A's values, H, W and the vectors cross the bus.
 
 #include <algorithm>
 #include <chrono>
@@ -22,6 +23,7 @@
 #include "gpu/launch_graph.hpp"
 #include "gpu/multifrontal_kernels.hpp"
 #include "gpu/multifrontal_plan.hpp"
+#include "gpu/stream_branches.hpp"
 
 namespace softinv::gpu {
 
@@ -31,8 +33,11 @@ constexpr const char* kName = "gpu-multifrontal";
 /// Columns of Z and of the large fronts' update buffer are reserved in multiples of this, so that their
 /// device pointers, which the captured graphs hold, change only when W's row count crosses a multiple.
 constexpr Index kColumnReserve = 64;
-/// At most this many forward-solve graphs (one per row count m) are kept; past it they are all dropped.
+/// At most this many forward-solve graphs (one per row count rounded up to kForwardChunk) are kept; past it
+/// they are all dropped.
 constexpr std::size_t kMaxForwardGraphs = 32;
+/// At most this many side streams run the large fronts of one level side by side.
+constexpr int kMaxBranches = 8;
 
 /// One level of the plan: its fronts in `level_fronts_` from `begin`, the small ones first.
 struct Level {
@@ -67,7 +72,13 @@ class MultifrontalBackend final : public ComplianceBackend {
  private:
   void build_levels();
   void record_factor();  // the factorisation's launches, as one graph
-  void factor_large_front(std::int32_t s, int info_index);
+  void factor_large_front(std::int32_t s, int info_index, int lane);
+  void forward_large_front(std::int32_t s, double* Z, int m, int lane);
+  /// Where the large fronts run: side stream `lane` where there are side streams, else the main stream.
+  [[nodiscard]] const GpuContext& lane_context(int lane) const {
+    return branches_ == nullptr ? ctx_ : branches_->at(lane);
+  }
+  [[nodiscard]] int lanes() const { return branches_ == nullptr ? 1 : branches_->size(); }
   void check_pivots();
   void reserve_columns(Index m);   // Z_ and T_ for m columns; drops the forward graphs if they move
   void forward(double* Z, int m);  // Z ← L⁻¹ Z, Z n × m on the device
@@ -98,14 +109,16 @@ class MultifrontalBackend final : public ComplianceBackend {
   DeviceBuffer<MultifrontalFront> fronts_;
   DeviceBuffer<std::int32_t> row_index_, entry_source_, entry_target_, children_, parent_rows_, level_fronts_;
   DeviceBuffer<std::int32_t> perm_inv_;
-  DeviceBuffer<double> A_, L_, U_, work_, T_, Z_, vec_, W_device_;
+  DeviceBuffer<double> A_, L_, U_, Z_, vec_, W_device_;
+  std::unique_ptr<StreamBranches> branches_;    // none where no level has two large fronts
+  std::vector<DeviceBuffer<double>> work_, T_;  // a lane's potrf workspace and large-front product
   // [0]: the first failed column of the small fronts; [1 + k]: large front k's potrf info
   DeviceBuffer<int> info_;
   PinnedBuffer<int> info_host_;
   PinnedBuffer<double> vec_host_, W_host_;
   DeviceCsr H_;
   LaunchGraph factor_graph_, solve_graph_;
-  std::map<int, std::unique_ptr<LaunchGraph>> forward_graphs_;  // by row count m
+  std::map<int, std::unique_ptr<LaunchGraph>> forward_graphs_;  // by padded row count
   Index reserved_columns_ = 0;
 };
 
@@ -162,6 +175,15 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
   info_host_.reserve(static_cast<std::size_t>(1 + large_count_));
   vec_.reserve(static_cast<std::size_t>(A.rows()));
   vec_host_.reserve(static_cast<std::size_t>(A.rows()));
+  std::size_t widest = 0;  // the most large fronts on one level
+  for (const Level& level : levels_) widest = std::max(widest, level.large.size());
+  const int branches = static_cast<int>(std::min<std::size_t>(kMaxBranches, widest));
+  if (branches < 2)
+    branches_.reset();
+  else if (branches_ == nullptr || branches_->size() != branches)
+    branches_ = std::make_unique<StreamBranches>(branches);
+  work_.resize(static_cast<std::size_t>(lanes()));
+  T_.resize(static_cast<std::size_t>(lanes()));
   reserve_columns(1);
   int lwork = 1;
   for (const Level& level : levels_)
@@ -172,16 +194,18 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
                                                     L_.data(), f.rows, &w));
       lwork = std::max(lwork, w);
     }
-  work_.reserve(static_cast<std::size_t>(lwork));
+  for (DeviceBuffer<double>& w : work_) w.reserve(static_cast<std::size_t>(lwork));
   ctx_.synchronize();  // the host vectors must outlive their copies
   n_ = A.rows();
   nnz_A_ = A.nonZeros();
   timings_.analyze_ms = elapsed_ms(start);
 }
 
-void MultifrontalBackend::factor_large_front(std::int32_t s, int info_index) {
+void MultifrontalBackend::factor_large_front(std::int32_t s, int info_index, int lane) {
   const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(s)];
-  const cudaStream_t stream = ctx_.stream();
+  const GpuContext& ctx = lane_context(lane);
+  const DeviceBuffer<double>& work = work_[static_cast<std::size_t>(lane)];
+  const cudaStream_t stream = ctx.stream();
   const int R = f.rows;
   const int C = f.cols;
   const int B = R - C;
@@ -191,14 +215,14 @@ void MultifrontalBackend::factor_large_front(std::int32_t s, int info_index) {
   if (B > 0)
     SOFTINV_GPU_CHECK(cudaMemsetAsync(Uf, 0, sizeof(double) * static_cast<std::size_t>(B) * B, stream));
   assemble_front(tables(), s, f, A_.data(), L_.data(), U_.data(), stream);
-  SOFTINV_GPU_CHECK(cusolverDnDpotrf(ctx_.cusolver(), CUBLAS_FILL_MODE_LOWER, C, Lf, R, work_.data(),
-                                     static_cast<int>(work_.capacity()), info_.data() + info_index));
+  SOFTINV_GPU_CHECK(cusolverDnDpotrf(ctx.cusolver(), CUBLAS_FILL_MODE_LOWER, C, Lf, R, work.data(),
+                                     static_cast<int>(work.capacity()), info_.data() + info_index));
   if (B == 0) return;
   const double one = 1.0;
   const double minus_one = -1.0;
-  SOFTINV_GPU_CHECK(cublasDtrsm(ctx_.cublas(), CUBLAS_SIDE_RIGHT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_T,
+  SOFTINV_GPU_CHECK(cublasDtrsm(ctx.cublas(), CUBLAS_SIDE_RIGHT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_T,
                                 CUBLAS_DIAG_NON_UNIT, B, C, &one, Lf, R, Lf + C, R));
-  SOFTINV_GPU_CHECK(cublasDsyrk(ctx_.cublas(), CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N, B, C, &minus_one, Lf + C,
+  SOFTINV_GPU_CHECK(cublasDsyrk(ctx.cublas(), CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N, B, C, &minus_one, Lf + C,
                                 R, &one, Uf, B));
 }
 
@@ -220,9 +244,14 @@ void MultifrontalBackend::factorize(const SparseMatrix& A) {
 void MultifrontalBackend::record_factor() {
   int info_index = 1;
   for (const Level& level : levels_) {
+    // A level's fronts are independent: its large ones run on the side streams beside its small ones.
+    const bool branch = branches_ != nullptr && !level.large.empty();
+    if (branch) branches_->fork(ctx_.stream());
     factor_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count, level.max_small_rows,
                         A_.data(), L_.data(), U_.data(), info_.data(), ctx_.stream());
-    for (const std::int32_t k : level.large) factor_large_front(k, info_index++);
+    for (std::size_t k = 0; k < level.large.size(); ++k)
+      factor_large_front(level.large[k], info_index++, static_cast<int>(k) % lanes());
+    if (branch) branches_->join(ctx_.stream());
   }
 }
 
@@ -251,7 +280,8 @@ void MultifrontalBackend::reserve_columns(Index m) {
   if (m <= reserved_columns_) return;
   const Index columns = (m + kColumnReserve - 1) / kColumnReserve * kColumnReserve;
   Z_.reserve(static_cast<std::size_t>(plan_.n * columns));
-  T_.reserve(static_cast<std::size_t>(std::max(max_large_below_, 1)) * static_cast<std::size_t>(columns));
+  for (DeviceBuffer<double>& T : T_)
+    T.reserve(static_cast<std::size_t>(std::max(max_large_below_, 1)) * static_cast<std::size_t>(columns));
   reserved_columns_ = columns;
   forward_graphs_.clear();  // they hold the old pointers
   solve_graph_.reset();
@@ -260,24 +290,32 @@ void MultifrontalBackend::reserve_columns(Index m) {
 void MultifrontalBackend::forward(double* Z, int m) {
   const cudaStream_t s = ctx_.stream();
   const auto ld = static_cast<std::int64_t>(n_);
-  const double one = 1.0;
-  const double zero = 0.0;
   for (const Level& level : levels_) {
+    const bool branch = branches_ != nullptr && !level.large.empty();
+    if (branch) branches_->fork(s);
     forward_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count,
                          level.max_small_rows, L_.data(), Z, ld, m, s);
-    for (const std::int32_t k : level.large) {
-      const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(k)];
-      const double* Lf = L_.data() + f.x_offset;
-      const int B = f.rows - f.cols;
-      SOFTINV_GPU_CHECK(cublasDtrsm(ctx_.cublas(), CUBLAS_SIDE_LEFT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N,
-                                    CUBLAS_DIAG_NON_UNIT, f.cols, m, &one, Lf, f.rows, Z + f.first_col,
-                                    static_cast<int>(ld)));
-      if (B == 0) continue;
-      SOFTINV_GPU_CHECK(cublasDgemm(ctx_.cublas(), CUBLAS_OP_N, CUBLAS_OP_N, B, m, f.cols, &one, Lf + f.cols,
-                                    f.rows, Z + f.first_col, static_cast<int>(ld), &zero, T_.data(), B));
-      subtract_rows(row_index_.data() + f.row_offset + f.cols, T_.data(), B, m, Z, ld, s);
-    }
+    for (std::size_t k = 0; k < level.large.size(); ++k)
+      forward_large_front(level.large[k], Z, m, static_cast<int>(k) % lanes());
+    if (branch) branches_->join(s);
   }
+}
+
+void MultifrontalBackend::forward_large_front(std::int32_t s, double* Z, int m, int lane) {
+  const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(s)];
+  const GpuContext& ctx = lane_context(lane);
+  double* T = T_[static_cast<std::size_t>(lane)].data();
+  const auto ld = static_cast<int>(n_);
+  const double* Lf = L_.data() + f.x_offset;
+  const int B = f.rows - f.cols;
+  const double one = 1.0;
+  const double zero = 0.0;
+  SOFTINV_GPU_CHECK(cublasDtrsm(ctx.cublas(), CUBLAS_SIDE_LEFT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N,
+                                CUBLAS_DIAG_NON_UNIT, f.cols, m, &one, Lf, f.rows, Z + f.first_col, ld));
+  if (B == 0) return;
+  SOFTINV_GPU_CHECK(cublasDgemm(ctx.cublas(), CUBLAS_OP_N, CUBLAS_OP_N, B, m, f.cols, &one, Lf + f.cols,
+                                f.rows, Z + f.first_col, ld, &zero, T, B));
+  subtract_rows(row_index_.data() + f.row_offset + f.cols, T, B, m, Z, ld, ctx.stream());
 }
 
 void MultifrontalBackend::backward(double* x) {
@@ -314,17 +352,22 @@ void MultifrontalBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& 
     W.resize(0, 0);
     return;
   }
-  const auto count = static_cast<std::size_t>(n_) * static_cast<std::size_t>(m);
-  reserve_columns(m);
+  // The forward solve runs on m rounded up to whole chunks of kForwardChunk columns (the extra ones zero, so
+  // their solution is zero and SYRK leaves them out): one graph serves every row count of a chunk, which
+  // matters in the simulation, where the number of contact rows changes from step to step.
+  const Index padded = (m + kForwardChunk - 1) / kForwardChunk * kForwardChunk;
+  const auto count = static_cast<std::size_t>(n_) * static_cast<std::size_t>(padded);
+  reserve_columns(padded);
   H_.upload(H, ctx_.stream());
   SOFTINV_GPU_CHECK(cudaMemsetAsync(Z_.data(), 0, sizeof(double) * count, ctx_.stream()));
   scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), perm_inv_.data(), Z_.data(),
                           n_,
                           ctx_.stream());  // Z = P Hᵀ
   if (forward_graphs_.size() >= kMaxForwardGraphs) forward_graphs_.clear();
-  std::unique_ptr<LaunchGraph>& graph = forward_graphs_[static_cast<int>(m)];
+  std::unique_ptr<LaunchGraph>& graph = forward_graphs_[static_cast<int>(padded)];
   if (graph == nullptr) graph = std::make_unique<LaunchGraph>();
-  graph->run(ctx_.stream(), [this, m] { forward(Z_.data(), static_cast<int>(m)); });  // Z = L⁻¹ P Hᵀ
+  graph->run(ctx_.stream(),
+             [this, padded] { forward(Z_.data(), static_cast<int>(padded)); });  // Z = L⁻¹ P Hᵀ
   syrk_to_host(ctx_, Z_.data(), n_, m, n_, W_device_, W_host_, W);
   timings_.compliance_ms = elapsed_ms(start);
 }

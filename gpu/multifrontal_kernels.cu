@@ -13,13 +13,18 @@ namespace softinv::gpu {
 namespace {
 
 constexpr int kThreads = 256;
+/// Threads of a block of the per-front kernels on a level of few fronts (the top of the tree, where a
+/// front's latency is the step's); a level of at least kManyBlocks blocks (two per multiprocessor of an
+/// H100) takes kThreads, so that more blocks share a multiprocessor.
+constexpr int kMaxThreads = 512;
+constexpr int kManyBlocks = 264;
+
+int threads_for(long long blocks) { return blocks >= kManyBlocks ? kThreads : kMaxThreads; }
 /// Blocks per task of assemble_front (a task: A's entries, or one child's update matrix).
 constexpr int kAssembleBlocks = 32;
 
-/// Panel width of the blocked Cholesky of a small front, and the side of one thread's tile of its trailing
-/// update (kTile² accumulators in registers).
+/// Panel width of the blocked Cholesky of a small front and of the forward solve.
 constexpr int kPanel = 16;
-constexpr int kTile = 4;
 
 /// A small front in shared memory: its packed lower triangle F, column j holding rows j .. R − 1, and the
 /// column starts cs, so that F(i, j) = F[cs[j] + i] for i ≥ j.
@@ -55,50 +60,77 @@ __device__ void gather_small_front(const MultifrontalTables& t, const Multifront
   }
 }
 
-/// F(i, k) −= Σ_{j0 ≤ p < j1} F(i, p) F(k, p) for j1 ≤ k ≤ i < R: the panel's rank-(j1 − j0) update of the
-/// trailing lower triangle, a kTile × kTile tile of it per thread.
+/// Rows and columns of one warp's unit of a trailing update: lane l holds rows row0 + l and row0 + 32 + l
+/// (consecutive rows across the lanes: conflict-free shared-memory accesses down a packed column) of
+/// kUnitCols consecutive columns, kUnitCols · 2 accumulators in registers.
+constexpr int kUnitRows = 64;
+constexpr int kUnitCols = 8;
+
+/// F(i, k) −= Σ_{j0 ≤ p < j1} F(i, p) F(k, p) for k0 ≤ k < k0 + kUnitCols, row0 ≤ i < row0 + kUnitRows,
+/// i ≥ k, i < R: one warp.
+__device__ void update_unit(const SharedFront& S, int j0, int j1, int k0, int row0) {
+  const int R = S.R;
+  const int lane = static_cast<int>(threadIdx.x % 32);
+  const int i0 = row0 + lane;
+  const int i1 = row0 + 32 + lane;
+  double acc0[kUnitCols] = {};
+  double acc1[kUnitCols] = {};
+  for (int p = j0; p < j1; ++p) {
+    const double* col = S.F + S.cs[p];
+    const double a0 = i0 < R ? col[i0] : 0.0;
+    const double a1 = i1 < R ? col[i1] : 0.0;
+#pragma unroll
+    for (int c = 0; c < kUnitCols; ++c) {
+      const double b = k0 + c < R ? col[k0 + c] : 0.0;  // the same address in every lane: a broadcast
+      acc0[c] += a0 * b;
+      acc1[c] += a1 * b;
+    }
+  }
+#pragma unroll
+  for (int c = 0; c < kUnitCols; ++c) {
+    const int k = k0 + c;
+    if (k >= R) break;
+    if (i0 < R && i0 >= k) S.at(i0, k) -= acc0[c];
+    if (i1 < R && i1 >= k) S.at(i1, k) -= acc1[c];
+  }
+}
+
+/// The panel j0 .. j1's update of the trailing lower triangle (rows and columns j1 .. R − 1, which covers
+/// the update matrix), in units of kUnitCols columns × kUnitRows rows starting at the unit's first column.
+/// Warp 0 takes the units (columns j1 .. j1 + 2·kUnitCols, first rows), which hold the next panel's
+/// diagonal block, so that it can factorise that block right after (look-ahead); the other warps share
+/// the rest.
 __device__ void trailing_update(const SharedFront& S, int j0, int j1) {
   const int R = S.R;
   const int w = R - j1;
   if (w <= 0) return;
-  const int nt = (w + kTile - 1) / kTile;
-  for (int e = threadIdx.x; e < nt * nt; e += blockDim.x) {
-    const int ti = e % nt;
-    const int tk = e / nt;
-    if (ti < tk) continue;
-    const int i0 = j1 + ti * kTile;
-    const int k0 = j1 + tk * kTile;
-    double acc[kTile][kTile] = {};
-    for (int p = j0; p < j1; ++p) {
-      const double* col = S.F + S.cs[p];
-      double a[kTile];
-      double b[kTile];
-#pragma unroll
-      for (int r = 0; r < kTile; ++r) {
-        a[r] = i0 + r < R ? col[i0 + r] : 0.0;
-        b[r] = k0 + r < R ? col[k0 + r] : 0.0;
-      }
-#pragma unroll
-      for (int r = 0; r < kTile; ++r)
-#pragma unroll
-        for (int c = 0; c < kTile; ++c) acc[r][c] += a[r] * b[c];
-    }
-#pragma unroll
-    for (int r = 0; r < kTile; ++r)
-#pragma unroll
-      for (int c = 0; c < kTile; ++c) {
-        const int i = i0 + r;
-        const int k = k0 + c;
-        if (i < R && i >= k) S.at(i, k) -= acc[r][c];
-      }
+  const int warp = static_cast<int>(threadIdx.x / 32);
+  const int warps = static_cast<int>(blockDim.x / 32);
+  const int groups = (w + kUnitCols - 1) / kUnitCols;
+  const int blocks = (w + kUnitRows - 1) / kUnitRows;
+  if (warp == 0) {
+    for (int g = 0; g < min(2, groups); ++g) update_unit(S, j0, j1, j1 + g * kUnitCols, j1 + g * kUnitCols);
+    return;
+  }
+  for (int u = warp - 1; u < groups * blocks; u += warps - 1) {
+    const int g = u % groups;
+    const int rb = u / groups;
+    if (rb == 0 && g < 2) continue;  // warp 0's
+    const int k0 = j1 + g * kUnitCols;
+    const int row0 = k0 + rb * kUnitRows;
+    if (row0 < R) update_unit(S, j0, j1, k0, row0);
   }
 }
 
 /// Warp 0 factorises the panel's nb × nb diagonal block: lane r holds row r in registers, the columns are
-/// eliminated with shuffles; the result goes back to the front and, column-major, to D (kPanel × kPanel).
+/// eliminated with shuffles; the result goes back to the front, column-major to D (kPanel × kPanel), and
+/// the reciprocals of its diagonal to Dinv.
+/// Not inlined: its two inlined copies (prologue and look-ahead) made the kernel spill at 128 registers.
 /// @return the first column whose pivot is not positive, or −1 (the same in every lane)
-__device__ int factor_diagonal_block(const SharedFront& S, int j0, int nb, double* D) {
+__device__ __noinline__ int factor_diagonal_block(const SharedFront& S, int j0, int nb, double* D,
+                                                  double* Dinv) {
   const int lane = static_cast<int>(threadIdx.x % 32);
+  __syncwarp();  // the warp's own updates of the block are visible
   double a[kPanel];
 #pragma unroll
   for (int c = 0; c < kPanel; ++c) a[c] = lane < nb && c <= lane ? S.at(j0 + lane, j0 + c) : 0.0;
@@ -111,11 +143,13 @@ __device__ int factor_diagonal_block(const SharedFront& S, int j0, int nb, doubl
       failed = j0 + jj;
       break;
     }
-    const double pivot = sqrt(d);
-    if (lane == jj)
-      a[jj] = pivot;
-    else if (lane > jj)
-      a[jj] /= pivot;
+    const double inv = rsqrt(d);  // 1 / L(jj, jj)
+    if (lane == jj) {
+      a[jj] = d * inv;
+      Dinv[jj] = inv;
+    } else if (lane > jj) {
+      a[jj] *= inv;
+    }
 #pragma unroll
     for (int kk = jj + 1; kk < kPanel; ++kk) {
       const double lk = __shfl_sync(0xffffffffU, a[jj], kk);  // L(kk, jj), held by lane kk
@@ -124,17 +158,16 @@ __device__ int factor_diagonal_block(const SharedFront& S, int j0, int nb, doubl
   }
   if (failed >= 0) return failed;
 #pragma unroll
-  for (int c = 0; c < kPanel; ++c)
-    if (lane < nb && c <= lane) {
-      S.at(j0 + lane, j0 + c) = a[c];
-      D[lane + kPanel * c] = a[c];
-    }
+  for (int c = 0; c < kPanel; ++c) {
+    if (lane < nb && c <= lane) S.at(j0 + lane, j0 + c) = a[c];
+    if (lane < kPanel) D[lane + kPanel * c] = lane < nb && c <= lane ? a[c] : 0.0;
+  }
   return -1;
 }
 
 /// Rows i ≥ j0 + nb of the panel: L(i, panel) ← A(i, panel) L₁₁⁻ᵀ, a row per thread (forward substitution
-/// with the panel's factorised diagonal block D, in registers).
-__device__ void solve_panel_rows(const SharedFront& S, int j0, int nb, const double* D) {
+/// with the panel's factorised diagonal block D and its reciprocal diagonal Dinv).
+__device__ void solve_panel_rows(const SharedFront& S, int j0, int nb, const double* D, const double* Dinv) {
   for (int i = j0 + nb + static_cast<int>(threadIdx.x); i < S.R; i += blockDim.x) {
     double x[kPanel];
 #pragma unroll
@@ -142,7 +175,7 @@ __device__ void solve_panel_rows(const SharedFront& S, int j0, int nb, const dou
 #pragma unroll
     for (int p = 0; p < kPanel; ++p) {
       if (p >= nb) break;
-      x[p] /= D[p + kPanel * p];
+      x[p] *= Dinv[p];
 #pragma unroll
       for (int q = p + 1; q < kPanel; ++q) x[q] -= D[q + kPanel * p] * x[p];  // D is zero past nb
     }
@@ -153,35 +186,41 @@ __device__ void solve_panel_rows(const SharedFront& S, int j0, int nb, const dou
 }
 
 /// Blocked right-looking Cholesky of the front's first C columns in shared memory, by panels of kPanel
-/// columns: warp 0 factorises the panel's diagonal block, every thread solves rows of the panel below it,
-/// then one tiled update of the trailing triangle (which covers the update matrix): three barriers a
-/// panel. @return false on a pivot that is not positive (recorded in failed_column)
+/// columns: every thread solves rows of the panel below its (already factorised) diagonal block, then the
+/// tiled update of the trailing triangle (which covers the update matrix), during which warp 0 also
+/// factorises the next panel's diagonal block: two barriers a panel.
+/// @return false on a pivot that is not positive (recorded in failed_column)
 __device__ bool cholesky_small_front(const MultifrontalFront& f, const SharedFront& S, int* failed_column) {
   __shared__ int bad;
   __shared__ double D[kPanel * kPanel];
+  __shared__ double Dinv[kPanel];
+  if (threadIdx.x < 32) {
+    const int failed = factor_diagonal_block(S, 0, min(kPanel, f.cols), D, Dinv);
+    if (threadIdx.x == 0) bad = failed;
+  }
+  __syncthreads();
   for (int j0 = 0; j0 < f.cols; j0 += kPanel) {
-    const int nb = min(kPanel, f.cols - j0);
-    for (int e = static_cast<int>(threadIdx.x); e < kPanel * kPanel; e += blockDim.x) D[e] = 0.0;
-    __syncthreads();
-    if (threadIdx.x < 32) {
-      const int failed = factor_diagonal_block(S, j0, nb, D);
-      if (threadIdx.x == 0) bad = failed;
-    }
-    __syncthreads();
     if (bad >= 0) {  // the same for every thread
       if (threadIdx.x == 0) atomicMin(failed_column, f.first_col + bad);
       return false;
     }
-    solve_panel_rows(S, j0, nb, D);
+    const int nb = min(kPanel, f.cols - j0);
+    const int j1 = j0 + nb;
+    solve_panel_rows(S, j0, nb, D, Dinv);
     __syncthreads();
-    trailing_update(S, j0, j0 + nb);
+    trailing_update(S, j0, j1);
+    if (threadIdx.x < 32 && j1 < f.cols) {  // look-ahead: warp 0 updated the next diagonal block itself
+      const int failed = factor_diagonal_block(S, j1, min(kPanel, f.cols - j1), D, Dinv);
+      if (threadIdx.x == 0) bad = failed;
+    }
     __syncthreads();
   }
   return true;
 }
 
-__global__ void factor_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list,
-                                           const double* A, double* L, double* U, int* failed_column) {
+__global__ void __launch_bounds__(kMaxThreads)
+    factor_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* A,
+                               double* L, double* U, int* failed_column) {
   extern __shared__ double shared[];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
@@ -233,14 +272,20 @@ __global__ void assemble_front_kernel(MultifrontalTables t, std::int32_t front, 
   }
 }
 
+/// Right-hand sides one thread of forward_small_fronts' update carries (register blocking).
+constexpr int kForwardCarry = 4;
+
 /// One block per (front, chunk of kForwardChunk right-hand sides), the front's columns by panels of kPanel:
-/// the panel's rows of L staged in shared memory, its triangle solved by each warp for whole right-hand sides
-/// (shuffles), then the front's later rows updated and the rows below accumulated; those are added to Z with
-/// atomic adds at the end (fronts of one level may share them). Shared memory: 2 · rows · kForwardChunk
-/// doubles (X and Y), plus the panel's (rows − j0) × kPanel.
-__global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list,
-                                            const double* L, double* Z, std::int64_t ldz, int m) {
+/// the panel's rows of L staged in shared memory (with its diagonal's reciprocals), its triangle solved by
+/// each warp for whole right-hand sides (shuffles), then the front's later rows updated and the rows below
+/// accumulated, a row and kForwardCarry right-hand sides per thread; those are added to Z with atomic adds
+/// at the end (fronts of one level may share them). Shared memory: 2 · rows · kForwardChunk doubles (X and
+/// Y), plus the panel's (rows − j0) × kPanel.
+__global__ void __launch_bounds__(kMaxThreads)
+    forward_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
+                                double* Z, std::int64_t ldz, int m) {
   extern __shared__ double smem[];
+  __shared__ double Pinv[kPanel];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
   const int C = f.cols;
@@ -250,6 +295,7 @@ __global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int
   double* P = Y + B * kForwardChunk;  // the panel: P[r + (R − j0) · p] = L(j0 + r, j0 + p)
   const int c0 = static_cast<int>(blockIdx.y) * kForwardChunk;
   const int mc = min(kForwardChunk, m - c0);
+  const int groups = (mc + kForwardCarry - 1) / kForwardCarry;
   const double* Lf = L + f.x_offset;
   double* Zc = Z + static_cast<std::int64_t>(c0) * ldz;
   const int lane = static_cast<int>(threadIdx.x % 32);
@@ -260,13 +306,18 @@ __global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int
     const int nb = min(kPanel, C - j0);
     const int ld = R - j0;
     __syncthreads();  // the previous panel is read
-    for (int e = threadIdx.x; e < ld * nb; e += blockDim.x)
-      P[e] = Lf[j0 + e % ld + static_cast<std::int64_t>(j0 + e / ld) * R];
+    for (int e = threadIdx.x; e < ld * nb; e += blockDim.x) {
+      const int r = e % ld;
+      const int p = e / ld;
+      const double v = Lf[j0 + r + static_cast<std::int64_t>(j0 + p) * R];
+      P[e] = v;
+      if (r == p) Pinv[p] = 1.0 / v;
+    }
     __syncthreads();
     for (int c = static_cast<int>(threadIdx.x / 32); c < mc; c += static_cast<int>(blockDim.x / 32)) {
       double v = lane < nb ? X[c * C + j0 + lane] : 0.0;
       for (int r = 0; r < nb; ++r) {
-        const double xr = __shfl_sync(0xffffffffU, v, r) / P[r + ld * r];
+        const double xr = __shfl_sync(0xffffffffU, v, r) * Pinv[r];
         if (lane == r)
           v = xr;
         else if (lane > r && lane < nb)
@@ -276,17 +327,28 @@ __global__ void forward_small_fronts_kernel(MultifrontalTables t, const std::int
     }
     __syncthreads();
     const int w = C - j0 - nb;  // the front's own later rows, then its rows below
-    for (int e = threadIdx.x; e < (w + B) * mc; e += blockDim.x) {
+    for (int e = threadIdx.x; e < (w + B) * groups; e += blockDim.x) {
       const int r = e % (w + B);
-      const int c = e / (w + B);
-      const double* x = X + c * C + j0;
+      const int g = e / (w + B);
       const double* lrow = P + nb + r;  // row j0 + nb + r of the panel
-      double acc = 0.0;
-      for (int p = 0; p < nb; ++p) acc += lrow[ld * p] * x[p];
-      if (r < w)
-        X[c * C + j0 + nb + r] -= acc;
-      else
-        Y[c * B + r - w] += acc;
+      int cols[kForwardCarry];
+#pragma unroll
+      for (int q = 0; q < kForwardCarry; ++q) cols[q] = min(g * kForwardCarry + q, mc - 1) * C + j0;
+      double acc[kForwardCarry] = {};
+      for (int p = 0; p < nb; ++p) {
+        const double l = lrow[ld * p];
+#pragma unroll
+        for (int q = 0; q < kForwardCarry; ++q) acc[q] += l * X[cols[q] + p];
+      }
+#pragma unroll
+      for (int q = 0; q < kForwardCarry; ++q) {
+        const int c = g * kForwardCarry + q;
+        if (c >= mc) break;
+        if (r < w)
+          X[c * C + j0 + nb + r] -= acc[q];
+        else
+          Y[c * B + r - w] += acc[q];
+      }
     }
   }
   __syncthreads();
@@ -303,30 +365,76 @@ __global__ void subtract_rows_kernel(const std::int32_t* rows, const double* T, 
   if (e >= static_cast<std::int64_t>(below) * m) return;
   const int k = static_cast<int>(e % below);
   const std::int64_t c = e / below;
-  Z[rows[k] + c * ldz] -= T[e];
+  atomicAdd(&Z[rows[k] + c * ldz], -T[e]);  // large fronts of one level run side by side
 }
 
-/// One block per front: its columns minus L₂₁ᵀ times the (final) rows below, then the diagonal block.
-__global__ void backward_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
-                                       double* x) {
+/// The sum of `v` over the warp, in every lane.
+__device__ double warp_sum(double v) {
+#pragma unroll
+  for (int o = 16; o > 0; o /= 2) v += __shfl_xor_sync(0xffffffffU, v, o);
+  return v;
+}
+
+/// Columns of one block of backward_fronts' triangular solve: lane r of warp 0 holds column j0 + r.
+constexpr int kBackwardBlock = 32;
+
+/// Warp 0: xs[j] ← (xs[j] − Σ_{j < i < j0 + nb} L(i, j) xs[i]) / L(j, j) for j = j0 + nb − 1 down to j0, the
+/// block's columns of the front's L (column-major, leading dimension R) held in registers, a lane each.
+__device__ void backward_block(const double* Lf, int R, int j0, int nb, double* xs) {
+  const int lane = static_cast<int>(threadIdx.x % 32);
+  double l[kBackwardBlock];
+  const double* column = Lf + static_cast<std::int64_t>(j0 + min(lane, nb - 1)) * R + j0;
+#pragma unroll
+  for (int q = 0; q < kBackwardBlock; ++q) l[q] = q < nb ? column[q] : 0.0;
+  double diag = 1.0;
+#pragma unroll
+  for (int q = 0; q < kBackwardBlock; ++q)
+    if (q == lane) diag = l[q];
+  const double dinv = 1.0 / diag;
+  double v = lane < nb ? xs[j0 + lane] : 0.0;
+#pragma unroll
+  for (int i = kBackwardBlock - 1; i >= 0; --i) {
+    if (i >= nb) continue;
+    if (lane == i) v *= dinv;
+    const double xi = __shfl_sync(0xffffffffU, v, i);
+    if (lane < i) v -= l[i] * xi;
+  }
+  if (lane < nb) xs[j0 + lane] = v;
+}
+
+/// One block per front: its columns minus L₂₁ᵀ times the (final) rows below (a warp per column, its lanes
+/// down the column), then the diagonal block by blocks of kBackwardBlock columns from the last: each minus
+/// the front's later, solved columns (a warp per column), then its triangle by warp 0 (shuffles).
+__global__ void __launch_bounds__(kMaxThreads)
+    backward_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L, double* x) {
   extern __shared__ double xs[];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
   const int C = f.cols;
   const double* Lf = L + f.x_offset;
   const std::int32_t* rows = t.row_index + f.row_offset;
-  for (int j = threadIdx.x; j < C; j += blockDim.x) {
-    double v = x[f.first_col + j];
+  const int lane = static_cast<int>(threadIdx.x % 32);
+  const int warp = static_cast<int>(threadIdx.x / 32);
+  const int warps = static_cast<int>(blockDim.x / 32);
+  for (int j = warp; j < C; j += warps) {
     const double* column = Lf + static_cast<std::int64_t>(j) * R;
-    for (int k = C; k < R; ++k) v -= column[k] * x[rows[k]];
-    xs[j] = v;
+    double s = 0.0;
+    for (int k = C + lane; k < R; k += 32) s += column[k] * x[rows[k]];
+    s = warp_sum(s);
+    if (lane == 0) xs[j] = x[f.first_col + j] - s;
   }
   __syncthreads();
-  for (int j = C - 1; j >= 0; --j) {
-    if (threadIdx.x == 0) xs[j] /= Lf[j + static_cast<std::int64_t>(j) * R];
+  for (int j0 = (C - 1) / kBackwardBlock * kBackwardBlock; j0 >= 0; j0 -= kBackwardBlock) {
+    const int nb = min(kBackwardBlock, C - j0);
+    for (int j = j0 + warp; j < j0 + nb; j += warps) {
+      const double* column = Lf + static_cast<std::int64_t>(j) * R;
+      double s = 0.0;
+      for (int i = j0 + nb + lane; i < C; i += 32) s += column[i] * xs[i];
+      s = warp_sum(s);
+      if (lane == 0) xs[j] -= s;
+    }
     __syncthreads();
-    for (int i = threadIdx.x; i < j; i += blockDim.x)
-      xs[i] -= Lf[j + static_cast<std::int64_t>(i) * R] * xs[j];
+    if (warp == 0) backward_block(Lf, R, j0, nb, xs);
     __syncthreads();
   }
   for (int j = threadIdx.x; j < C; j += blockDim.x) x[f.first_col + j] = xs[j];
@@ -372,8 +480,8 @@ int prepare_multifrontal_kernels() {
 void factor_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_rows,
                          const double* A, double* L, double* U, int* failed_column, cudaStream_t stream) {
   if (count == 0) return;
-  factor_small_fronts_kernel<<<count, kThreads, small_front_bytes(max_rows), stream>>>(t, front_list, A, L, U,
-                                                                                       failed_column);
+  factor_small_fronts_kernel<<<count, threads_for(count), small_front_bytes(max_rows), stream>>>(
+      t, front_list, A, L, U, failed_column);
   check_launch("factor_small_fronts_kernel");
 }
 
@@ -391,7 +499,8 @@ void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front
   const dim3 grid(static_cast<unsigned>(count),
                   static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
   const std::size_t bytes = forward_front_bytes(max_rows);
-  forward_small_fronts_kernel<<<grid, kThreads, bytes, stream>>>(t, front_list, L, Z, ldz, m);
+  forward_small_fronts_kernel<<<grid, threads_for(static_cast<long long>(grid.x) * grid.y), bytes, stream>>>(
+      t, front_list, L, Z, ldz, m);
   check_launch("forward_small_fronts_kernel");
 }
 
@@ -407,8 +516,8 @@ void subtract_rows(const std::int32_t* rows, const double* T, int below, int m, 
 void backward_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,
                      const double* L, double* x, cudaStream_t stream) {
   if (count == 0) return;
-  backward_fronts_kernel<<<count, kThreads, sizeof(double) * static_cast<std::size_t>(max_cols), stream>>>(
-      t, front_list, L, x);
+  backward_fronts_kernel<<<count, threads_for(count), sizeof(double) * static_cast<std::size_t>(max_cols),
+                           stream>>>(t, front_list, L, x);
   check_launch("backward_fronts_kernel");
 }
 

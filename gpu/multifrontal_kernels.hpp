@@ -47,7 +47,8 @@ void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front
                           int max_rows, const double* L, double* Z, std::int64_t ldz, int m,
                           cudaStream_t stream);
 
-/// Z[rows[k], c] −= T[k + c · below] for k < below, c < m (a large front's update, T = L₂₁ X).
+/// Z[rows[k], c] −= T[k + c · below] for k < below, c < m (a large front's update, T = L₂₁ X), by atomic
+/// adds: the large fronts of one level run side by side and may update the same rows.
 void subtract_rows(const std::int32_t* rows, const double* T, int below, int m, double* Z, std::int64_t ldz,
                    cudaStream_t stream);
 
