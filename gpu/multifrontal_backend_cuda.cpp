@@ -361,8 +361,8 @@ void MultifrontalBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& 
   H_.upload(H, ctx_.stream());
   SOFTINV_GPU_CHECK(cudaMemsetAsync(Z_.data(), 0, sizeof(double) * count, ctx_.stream()));
   // Z = P Hᵀ
-  scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), perm_inv_.data(), Z_.data(), n_,
-                          ctx_.stream());
+  scatter_transposed_rows(H_.rows(), H_.row_ptr(), H_.col_index(), H_.values(), perm_inv_.data(), Z_.data(),
+                          n_, ctx_.stream());
   if (forward_graphs_.size() >= kMaxForwardGraphs) forward_graphs_.clear();
   std::unique_ptr<LaunchGraph>& graph = forward_graphs_[static_cast<int>(padded)];
   if (graph == nullptr) graph = std::make_unique<LaunchGraph>();
