@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # gpu-multifrontal's kernels on the device, after run_all.sh has unpacked the binaries in /tmp/softinv/all:
 # compute-sanitizer memcheck and racecheck over its tests, then Nsight Compute's duration of every kernel of
-# three factor + W steps (`softinv compliance`, 100 random rows) on the shared trunk and on the cup.
-# Writes $OUT/sanitizer.log and $OUT/ncu_{trunk,cup}.txt.
+# NCU_REPEAT factor + W steps (`softinv compliance`, 100 random rows) on the shared trunk, on the cup and
+# (BODIES) on a 60k-DoF box (`softinv mesh generate box --nodes 20000`, 180 × 35 × 35 mm, its x < 1 end fixed).
+# Writes $OUT/sanitizer.log, $OUT/phases_<body>[_<backend>].txt and $OUT/ncu_<body>.txt.
 # Usage (repo root, on the device): bash scripts/device/check_multifrontal.sh
-# Env: STEPS ("sanitize ncu"; "phases" times the two bodies' phases without ncu)
+# Env: STEPS ("sanitize ncu"; "phases" times the bodies' phases without ncu), BODIES ("trunk cup"; also
+# "box"), PHASE_BACKENDS ("gpu-multifrontal"; the phases of each, side by side), NCU_REPEAT (3), NCU_TIMEOUT (150 s)
 set -uo pipefail
 dir=/tmp/softinv/all
 out=${OUT:-/tmp/softinv/out}
@@ -20,13 +22,23 @@ if [[ "$steps" == *" sanitize "* ]]; then
 fi
 if [[ "$steps" == *" ncu "* || "$steps" == *" phases "* ]]; then
   "$dir/softinv" mesh generate cup --out /tmp/softinv/cup.vtk > /dev/null
-  for body in trunk cup; do
-    if [ "$body" = trunk ]; then args=(--mesh "$dir/shared/meshes/trunk.vtk" --fix "z<20"); else
-      args=(--mesh /tmp/softinv/cup.vtk --fix "z<0.000001" --young 500); fi
-    "$dir/softinv" compliance "${args[@]}" --backend gpu-multifrontal --repeat 20 2>&1 | tail -6 > "$out/phases_$body.txt"
-    [[ "$steps" == *" ncu "* ]] && timeout 150 ncu --clock-control none --print-summary per-kernel --metrics gpu__time_duration.sum \
-      "$dir/softinv" compliance "${args[@]}" --backend gpu-multifrontal --repeat 3 > "$out/ncu_$body.txt" 2>&1
-    echo "$body: $(grep -c 'gpu__time_duration' "$out/ncu_$body.txt") kernels; phases (median of 20):"
-    cat "$out/phases_$body.txt"
+  for body in ${BODIES:-trunk cup}; do
+    case "$body" in
+      trunk) args=(--mesh "$dir/shared/meshes/trunk.vtk" --fix "z<20") ;;
+      cup) args=(--mesh /tmp/softinv/cup.vtk --fix "z<0.000001" --young 500) ;;
+      box) "$dir/softinv" mesh generate box --nodes 20000 --out /tmp/softinv/box.vtk > /dev/null
+        args=(--mesh /tmp/softinv/box.vtk --fix "x<1") ;;
+      *) echo "unknown body $body"; continue ;;
+    esac
+    for backend in ${PHASE_BACKENDS:-gpu-multifrontal}; do
+      suffix=$([ "$backend" = gpu-multifrontal ] && echo "" || echo "_$backend")
+      "$dir/softinv" compliance "${args[@]}" --backend "$backend" --repeat 20 2>&1 | tail -6 > "$out/phases_$body$suffix.txt"
+      echo "$body, $backend: phases (median of 20):"
+      cat "$out/phases_$body$suffix.txt"
+    done
+    [[ "$steps" == *" ncu "* ]] && timeout "${NCU_TIMEOUT:-150}" ncu --clock-control none --print-summary per-kernel \
+      --metrics gpu__time_duration.sum "$dir/softinv" compliance "${args[@]}" --backend gpu-multifrontal \
+      --repeat "${NCU_REPEAT:-3}" > "$out/ncu_$body.txt" 2>&1 &&
+      echo "$body: $(grep -c 'gpu__time_duration' "$out/ncu_$body.txt") kernels in ncu_$body.txt"
   done
 fi
