@@ -300,14 +300,22 @@ void register_cudss_variants() {
   register_variants("Cudss", BackendKind::GpuCudss, variants);
 }
 
-/// gpu-multifrontal with fewer fronts in shared memory (the rest through cuSOLVER and cuBLAS): where the
-/// split between the two paths pays.
+/// gpu-multifrontal with fewer fronts in shared memory (the rest through cuSOLVER and cuBLAS), and with
+/// narrower or wider diagonal blocks in the forward solves' batched kernel (the rest by cuBLAS trsm): where
+/// the splits between the paths pay.
 void register_multifrontal_variants() {
   std::vector<std::pair<std::string, BackendMaker>> variants;
   for (const int rows : {32, 128}) {
     softinv::gpu::MultifrontalOptions options;
     options.small_front_rows = rows;
     variants.emplace_back("small_front_rows:" + std::to_string(rows), [options](Index /*dofs*/) {
+      return softinv::gpu::make_multifrontal_backend(options);
+    });
+  }
+  for (const int cols : {0, 256, 1024}) {
+    softinv::gpu::MultifrontalOptions options;
+    options.fused_solve_cols = cols;
+    variants.emplace_back("fused_solve_cols:" + std::to_string(cols), [options](Index /*dofs*/) {
       return softinv::gpu::make_multifrontal_backend(options);
     });
   }

@@ -60,12 +60,18 @@ struct MultifrontalOptions {
   /// holds (about 240 on an H100 or H200); fewer send more fronts to the libraries (the tests cover both
   /// paths so).
   int small_front_rows = 0;
+  /// In the forward solves (W's and the single vector's), the diagonal blocks of the larger fronts of at
+  /// most this many columns are solved by a batched kernel of our own, one launch per level, and the rows
+  /// below every larger front by another; wider diagonal blocks by cuBLAS trsm each. 0: every one by cuBLAS;
+  /// the device's limit (its shared memory holds 16 right-hand sides of the block: about 1,800 columns on
+  /// an H100 or H200) caps it.
+  int fused_solve_cols = 512;
 };
 
 /// A multifrontal sparse Cholesky of our own on the device (CHOLMOD's symbolic analysis on the host, once
 /// per pattern), Z = L⁻¹ P Hᵀ level by level and W = Zᵀ Z by a cuBLAS SYRK; needs no cuDSS. Throws
-/// InvalidArgument for small_front_rows < 0 or above the device's limit ("expected 0..N on this device,
-/// got 500").
+/// InvalidArgument for small_front_rows or fused_solve_cols < 0 or above the device's limit ("expected 0..N
+/// on this device, got 500").
 std::unique_ptr<ComplianceBackend> make_multifrontal_backend(const MultifrontalOptions& options = {});
 
 }  // namespace softinv::gpu

@@ -4,8 +4,9 @@
 /// factorised level by level, leaves first: the small ones of a level in one launch, one block each in shared
 /// memory (multifrontal_kernels.hpp); the large ones by one assembly launch and cuSOLVER potrf, cuBLAS trsm
 /// and syrk each. Z = L⁻¹ P Hᵀ by the same levels (the small fronts' blocks, cuBLAS trsm and gemm for the
-/// large ones), W = Zᵀ Z by one SYRK. The large fronts of a level run on side streams (stream_branches.hpp),
-/// a few at a time. Only A's values, H, W and the vectors cross the bus.
+/// large ones' diagonal blocks by one batched launch a level, or cuBLAS trsm for the widest, and their rows
+/// below by another), W = Zᵀ Z by one SYRK. The large fronts of a level run on side streams
+/// (stream_branches.hpp), a few at a time. Only A's values, H, W and the vectors cross the bus.
 
 #include <algorithm>
 #include <chrono>
@@ -30,8 +31,8 @@ namespace softinv::gpu {
 namespace {
 
 constexpr const char* kName = "gpu-multifrontal";
-/// Columns of Z and of the large fronts' update buffer are reserved in multiples of this, so that their
-/// device pointers, which the captured graphs hold, change only when W's row count crosses a multiple.
+/// Columns of Z are reserved in multiples of this, so that its device pointer, which the captured graphs
+/// hold, changes only when W's row count crosses a multiple.
 constexpr Index kColumnReserve = 64;
 /// At most this many forward-solve graphs (one per row count rounded up to kForwardChunk) are kept; past it
 /// they are all dropped.
@@ -39,25 +40,30 @@ constexpr std::size_t kMaxForwardGraphs = 32;
 /// At most this many side streams run the large fronts of one level side by side.
 constexpr int kMaxBranches = 8;
 
-/// One level of the plan: its fronts in `level_fronts_` from `begin`, the small ones first.
+/// One level of the plan: its fronts in `level_fronts_` from `begin`, the small ones first, then the large
+/// ones whose diagonal block the forward solve's batched kernel takes ("fused"), then the others; its tiles
+/// of rows below the large fronts in `tile_front_` and `tile_row_` from `tile_begin`.
 struct Level {
   int begin = 0;
   int small_count = 0;
+  int fused_count = 0;
   int count = 0;
   int max_small_rows = 0;
+  int max_fused_cols = 0;
   int max_cols = 0;
-  std::vector<std::int32_t> large;  ///< the large fronts
+  int tile_begin = 0;
+  int tile_count = 0;
+  std::vector<std::int32_t> large;  ///< the large fronts, the fused ones first
 };
 
 class MultifrontalBackend final : public ComplianceBackend {
  public:
   explicit MultifrontalBackend(const MultifrontalOptions& options) {
-    const int device_rows = prepare_multifrontal_kernels();
-    if (options.small_front_rows < 0 || options.small_front_rows > device_rows)
-      throw InvalidArgument(std::string(kName) + ": MultifrontalOptions::small_front_rows: expected 0.." +
-                            std::to_string(device_rows) + " on this device, got " +
-                            std::to_string(options.small_front_rows));
-    small_rows_ = options.small_front_rows > 0 ? options.small_front_rows : device_rows;
+    const MultifrontalLimits limits = prepare_multifrontal_kernels();
+    check_option("small_front_rows", options.small_front_rows, limits.small_front_rows);
+    check_option("fused_solve_cols", options.fused_solve_cols, limits.fused_solve_cols);
+    small_rows_ = options.small_front_rows > 0 ? options.small_front_rows : limits.small_front_rows;
+    fused_cols_ = options.fused_solve_cols;
   }
 
   [[nodiscard]] std::string name() const override { return kName; }
@@ -73,14 +79,14 @@ class MultifrontalBackend final : public ComplianceBackend {
   void build_levels();
   void record_factor();  // the factorisation's launches, as one graph
   void factor_large_front(std::int32_t s, int info_index, int lane);
-  void forward_large_front(std::int32_t s, double* Z, int m, int lane);
+  void forward_wide_front(std::int32_t s, double* Z, int m, int lane);  // its diagonal block by cuBLAS
   /// Where the large fronts run: side stream `lane` where there are side streams, else the main stream.
   [[nodiscard]] const GpuContext& lane_context(int lane) const {
     return branches_ == nullptr ? ctx_ : branches_->at(lane);
   }
   [[nodiscard]] int lanes() const { return branches_ == nullptr ? 1 : branches_->size(); }
   void check_pivots();
-  void reserve_columns(Index m);   // Z_ and T_ for m columns; drops the forward graphs if they move
+  void reserve_columns(Index m);   // Z_ for m columns; drops the forward graphs if it moves
   void forward(double* Z, int m);  // Z ← L⁻¹ Z, Z n × m on the device
   void backward(double* x);        // x ← L⁻ᵀ x
   void reset_graphs() {
@@ -97,21 +103,28 @@ class MultifrontalBackend final : public ComplianceBackend {
       throw InvalidArgument(std::string(kName) + ": expected factorize() before " + call + "(), got none");
   }
 
+  static void check_option(const char* name, int value, int limit) {
+    if (value < 0 || value > limit)
+      throw InvalidArgument(std::string(kName) + ": MultifrontalOptions::" + name + ": expected 0.." +
+                            std::to_string(limit) + " on this device, got " + std::to_string(value));
+  }
+
   GpuContext ctx_;
   int small_rows_ = 0;
+  int fused_cols_ = 0;
   MultifrontalPlan plan_;
   std::vector<Level> levels_;
   int large_count_ = 0;
-  int max_large_below_ = 0;
   Index n_ = 0;
   Index nnz_A_ = 0;
   bool factorized_ = false;
   DeviceBuffer<MultifrontalFront> fronts_;
   DeviceBuffer<std::int32_t> row_index_, entry_source_, entry_target_, children_, parent_rows_, level_fronts_;
+  DeviceBuffer<std::int32_t> tile_front_, tile_row_;
   DeviceBuffer<std::int32_t> perm_inv_;
   DeviceBuffer<double> A_, L_, U_, Z_, vec_, W_device_;
   std::unique_ptr<StreamBranches> branches_;    // none where no level has two large fronts
-  std::vector<DeviceBuffer<double>> work_, T_;  // a lane's potrf workspace and large-front product
+  std::vector<DeviceBuffer<double>> work_;      // a lane's potrf workspace
   // [0]: the first failed column of the small fronts; [1 + k]: large front k's potrf info
   DeviceBuffer<int> info_;
   PinnedBuffer<int> info_host_;
@@ -125,29 +138,46 @@ class MultifrontalBackend final : public ComplianceBackend {
 void MultifrontalBackend::build_levels() {
   levels_.clear();
   large_count_ = 0;
-  max_large_below_ = 0;
   std::vector<std::int32_t> all;
+  std::vector<std::int32_t> tile_front;
+  std::vector<std::int32_t> tile_row;
   for (const std::vector<std::int32_t>& fronts : plan_.levels) {
     Level level;
     level.begin = static_cast<int>(all.size());
+    level.tile_begin = static_cast<int>(tile_front.size());
+    std::vector<std::int32_t> wide;
     for (const std::int32_t s : fronts) {
       const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(s)];
       level.max_cols = std::max(level.max_cols, f.cols);
-      if (f.rows > small_rows_) {
-        level.large.push_back(s);
-        max_large_below_ = std::max(max_large_below_, f.rows - f.cols);
+      if (f.rows <= small_rows_) {
+        all.push_back(s);
+        level.max_small_rows = std::max(level.max_small_rows, f.rows);
         continue;
       }
-      all.push_back(s);
-      level.max_small_rows = std::max(level.max_small_rows, f.rows);
+      for (int row = 0; row < f.rows - f.cols; row += kBelowTileRows) {
+        tile_front.push_back(s);
+        tile_row.push_back(row);
+      }
+      if (f.cols > fused_cols_) {
+        wide.push_back(s);
+        continue;
+      }
+      level.large.push_back(s);
+      level.max_fused_cols = std::max(level.max_fused_cols, f.cols);
     }
     level.small_count = static_cast<int>(all.size()) - level.begin;
+    level.fused_count = static_cast<int>(level.large.size());
+    level.large.insert(level.large.end(), wide.begin(), wide.end());
     all.insert(all.end(), level.large.begin(), level.large.end());
     level.count = static_cast<int>(all.size()) - level.begin;
+    level.tile_count = static_cast<int>(tile_front.size()) - level.tile_begin;
     large_count_ += static_cast<int>(level.large.size());
     levels_.push_back(std::move(level));
   }
   level_fronts_.upload(all, ctx_.stream());
+  tile_front_.upload(tile_front, ctx_.stream());
+  tile_row_.upload(tile_row, ctx_.stream());
+  ctx_.synchronize();  // the host vectors must outlive their copies
 }
 
 void MultifrontalBackend::analyze(const SparseMatrix& A) {
@@ -183,7 +213,6 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
   else if (branches_ == nullptr || branches_->size() != branches)
     branches_ = std::make_unique<StreamBranches>(branches);
   work_.resize(static_cast<std::size_t>(lanes()));
-  T_.resize(static_cast<std::size_t>(lanes()));
   reserve_columns(1);
   int lwork = 1;
   for (const Level& level : levels_)
@@ -280,8 +309,6 @@ void MultifrontalBackend::reserve_columns(Index m) {
   if (m <= reserved_columns_) return;
   const Index columns = (m + kColumnReserve - 1) / kColumnReserve * kColumnReserve;
   Z_.reserve(static_cast<std::size_t>(plan_.n * columns));
-  for (DeviceBuffer<double>& T : T_)
-    T.reserve(static_cast<std::size_t>(std::max(max_large_below_, 1)) * static_cast<std::size_t>(columns));
   reserved_columns_ = columns;
   forward_graphs_.clear();  // they hold the old pointers
   solve_graph_.reset();
@@ -291,31 +318,28 @@ void MultifrontalBackend::forward(double* Z, int m) {
   const cudaStream_t s = ctx_.stream();
   const auto ld = static_cast<std::int64_t>(n_);
   for (const Level& level : levels_) {
-    const bool branch = branches_ != nullptr && !level.large.empty();
+    // The wide fronts' diagonal blocks on the side streams, beside the small fronts and the fused ones.
+    const int wide = static_cast<int>(level.large.size()) - level.fused_count;
+    const bool branch = branches_ != nullptr && wide > 0;
     if (branch) branches_->fork(s);
     forward_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count,
                          level.max_small_rows, L_.data(), Z, ld, m, s);
-    for (std::size_t k = 0; k < level.large.size(); ++k)
-      forward_large_front(level.large[k], Z, m, static_cast<int>(k) % lanes());
+    forward_large_diag(tables(), level_fronts_.data() + level.begin + level.small_count, level.fused_count,
+                       level.max_fused_cols, L_.data(), Z, ld, m, s);
+    for (int k = 0; k < wide; ++k)
+      forward_wide_front(level.large[static_cast<std::size_t>(level.fused_count + k)], Z, m, k % lanes());
     if (branch) branches_->join(s);
+    forward_below(tables(), tile_front_.data() + level.tile_begin, tile_row_.data() + level.tile_begin,
+                  level.tile_count, L_.data(), Z, ld, m, s);
   }
 }
 
-void MultifrontalBackend::forward_large_front(std::int32_t s, double* Z, int m, int lane) {
+void MultifrontalBackend::forward_wide_front(std::int32_t s, double* Z, int m, int lane) {
   const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(s)];
-  const GpuContext& ctx = lane_context(lane);
-  double* T = T_[static_cast<std::size_t>(lane)].data();
-  const auto ld = static_cast<int>(n_);
-  const double* Lf = L_.data() + f.x_offset;
-  const int B = f.rows - f.cols;
   const double one = 1.0;
-  const double zero = 0.0;
-  SOFTINV_GPU_CHECK(cublasDtrsm(ctx.cublas(), CUBLAS_SIDE_LEFT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N,
-                                CUBLAS_DIAG_NON_UNIT, f.cols, m, &one, Lf, f.rows, Z + f.first_col, ld));
-  if (B == 0) return;
-  SOFTINV_GPU_CHECK(cublasDgemm(ctx.cublas(), CUBLAS_OP_N, CUBLAS_OP_N, B, m, f.cols, &one, Lf + f.cols,
-                                f.rows, Z + f.first_col, ld, &zero, T, B));
-  subtract_rows(row_index_.data() + f.row_offset + f.cols, T, B, m, Z, ld, ctx.stream());
+  SOFTINV_GPU_CHECK(cublasDtrsm(lane_context(lane).cublas(), CUBLAS_SIDE_LEFT, CUBLAS_FILL_MODE_LOWER,
+                                CUBLAS_OP_N, CUBLAS_DIAG_NON_UNIT, f.cols, m, &one, L_.data() + f.x_offset,
+                                f.rows, Z + f.first_col, static_cast<int>(n_)));
 }
 
 void MultifrontalBackend::backward(double* x) {
@@ -375,10 +399,11 @@ void MultifrontalBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& 
 }  // namespace
 
 std::unique_ptr<ComplianceBackend> make_multifrontal_backend(const MultifrontalOptions& options) {
-  if (options.small_front_rows < 0)  // before any device call
-    throw InvalidArgument(std::string(kName) +
-                          ": MultifrontalOptions::small_front_rows: expected 0 or more, got " +
-                          std::to_string(options.small_front_rows));
+  for (const auto& [name, value] : {std::pair{"small_front_rows", options.small_front_rows},
+                                    std::pair{"fused_solve_cols", options.fused_solve_cols}})
+    if (value < 0)  // before any device call
+      throw InvalidArgument(std::string(kName) + ": MultifrontalOptions::" + name +
+                            ": expected 0 or more, got " + std::to_string(value));
   return std::make_unique<MultifrontalBackend>(options);
 }
 

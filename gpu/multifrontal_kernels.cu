@@ -359,13 +359,130 @@ __global__ void __launch_bounds__(kMaxThreads)
     atomicAdd(&Zc[rows[e % B] + static_cast<std::int64_t>(e / B) * ldz], -Y[(e / B) * B + e % B]);
 }
 
-__global__ void subtract_rows_kernel(const std::int32_t* rows, const double* T, int below, int m, double* Z,
-                                     std::int64_t ldz) {
-  const std::int64_t e = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x;
-  if (e >= static_cast<std::int64_t>(below) * m) return;
-  const int k = static_cast<int>(e % below);
-  const std::int64_t c = e / below;
-  atomicAdd(&Z[rows[k] + c * ldz], -T[e]);  // large fronts of one level run side by side
+/// One block per (large front, chunk of kForwardChunk right-hand sides): the front's diagonal block
+/// X ← L₁₁⁻¹ X by panels of kPanel columns, X (cols × chunk) in shared memory, the panel's triangle staged
+/// in shared memory and solved by a warp per right-hand side (shuffles), the front's later rows updated a
+/// row and kForwardCarry right-hand sides per thread, L read from global memory (coalesced down its
+/// columns). The rows below are forward_below_kernel's.
+__global__ void __launch_bounds__(kMaxThreads)
+    forward_large_diag_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
+                              double* Z, std::int64_t ldz, int m) {
+  extern __shared__ double X[];  // X[c * C + j]: right-hand side c of the chunk, the front's column j
+  __shared__ double D[kPanel * kPanel];
+  __shared__ double Dinv[kPanel];
+  const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
+  const int R = f.rows;
+  const int C = f.cols;
+  const int c0 = static_cast<int>(blockIdx.y) * kForwardChunk;
+  const int mc = min(kForwardChunk, m - c0);
+  const int groups = (mc + kForwardCarry - 1) / kForwardCarry;
+  const double* Lf = L + f.x_offset;
+  double* Zc = Z + static_cast<std::int64_t>(c0) * ldz + f.first_col;
+  const int lane = static_cast<int>(threadIdx.x % 32);
+  for (int e = threadIdx.x; e < C * mc; e += blockDim.x) X[e] = Zc[e % C + static_cast<std::int64_t>(e / C) * ldz];
+  for (int j0 = 0; j0 < C; j0 += kPanel) {
+    const int nb = min(kPanel, C - j0);
+    __syncthreads();  // the previous panel's D is read, X's updates are done
+    for (int e = threadIdx.x; e < kPanel * kPanel; e += blockDim.x) {
+      const int r = e % kPanel;
+      const int p = e / kPanel;
+      const double v = r < nb && p <= r ? Lf[j0 + r + static_cast<std::int64_t>(j0 + p) * R] : 0.0;
+      D[e] = v;
+      if (r == p && r < nb) Dinv[r] = 1.0 / v;
+    }
+    __syncthreads();
+    for (int c = static_cast<int>(threadIdx.x / 32); c < mc; c += static_cast<int>(blockDim.x / 32)) {
+      double v = lane < nb ? X[c * C + j0 + lane] : 0.0;
+      for (int r = 0; r < nb; ++r) {
+        const double xr = __shfl_sync(0xffffffffU, v, r) * Dinv[r];
+        if (lane == r)
+          v = xr;
+        else if (lane > r && lane < nb)
+          v -= D[lane + kPanel * r] * xr;
+      }
+      if (lane < nb) X[c * C + j0 + lane] = v;
+    }
+    __syncthreads();
+    const int w = C - j0 - nb;  // the front's later columns
+    for (int e = threadIdx.x; e < w * groups; e += blockDim.x) {
+      const int r = e % w;
+      const int g = e / w;
+      const double* lrow = Lf + j0 + nb + r + static_cast<std::int64_t>(j0) * R;
+      int cols[kForwardCarry];
+#pragma unroll
+      for (int q = 0; q < kForwardCarry; ++q) cols[q] = min(g * kForwardCarry + q, mc - 1) * C + j0;
+      double acc[kForwardCarry] = {};
+#pragma unroll
+      for (int p = 0; p < kPanel; ++p) {
+        if (p >= nb) break;
+        const double l = lrow[static_cast<std::int64_t>(p) * R];
+#pragma unroll
+        for (int q = 0; q < kForwardCarry; ++q) acc[q] += l * X[cols[q] + p];
+      }
+#pragma unroll
+      for (int q = 0; q < kForwardCarry; ++q) {
+        const int c = g * kForwardCarry + q;
+        if (c >= mc) break;
+        X[c * C + j0 + nb + r] -= acc[q];
+      }
+    }
+  }
+  __syncthreads();
+  for (int e = threadIdx.x; e < C * mc; e += blockDim.x) Zc[e % C + static_cast<std::int64_t>(e / C) * ldz] = X[e];
+}
+
+/// Rows of one tile of forward_below_kernel, and the depth of its staged slice of X.
+constexpr int kBelowRows = kBelowTileRows;
+constexpr int kBelowDepth = 64;
+constexpr int kBelowThreads = kBelowRows * kForwardChunk / kForwardCarry;
+
+/// One block per (tile, chunk of kForwardChunk right-hand sides); tile k is kBelowRows rows below the
+/// diagonal block of front tile_front[k] from its row tile_row[k] (counted from the front's first row
+/// below): Z[rows, chunk] −= L₂₁ X for those rows, X the front's solved columns of Z, staged kBelowDepth
+/// columns of L at a time; a thread holds one row and kForwardCarry right-hand sides. Atomic adds: the
+/// fronts of one level may update the same rows.
+__global__ void __launch_bounds__(kBelowThreads)
+    forward_below_kernel(MultifrontalTables t, const std::int32_t* tile_front, const std::int32_t* tile_row,
+                         const double* L, double* Z, std::int64_t ldz, int m) {
+  __shared__ double Xs[kBelowDepth * kForwardChunk];  // Xs[p + kBelowDepth · c]
+  const MultifrontalFront f = t.fronts[tile_front[blockIdx.x]];
+  const int R = f.rows;
+  const int C = f.cols;
+  const int c0 = static_cast<int>(blockIdx.y) * kForwardChunk;
+  const int mc = min(kForwardChunk, m - c0);
+  const int r = static_cast<int>(threadIdx.x % kBelowRows);
+  const int g = static_cast<int>(threadIdx.x / kBelowRows);  // the same in a warp: Xs reads broadcast
+  const int i = C + tile_row[blockIdx.x] + r;                // the thread's row of the front
+  const bool active = i < R && g * kForwardCarry < mc;
+  const double* Lf = L + f.x_offset;
+  double* Zc = Z + static_cast<std::int64_t>(c0) * ldz;
+  double acc[kForwardCarry] = {};
+  for (int k0 = 0; k0 < C; k0 += kBelowDepth) {
+    const int kd = min(kBelowDepth, C - k0);
+    __syncthreads();  // the previous slice is read
+    for (int e = threadIdx.x; e < kBelowDepth * kForwardChunk; e += blockDim.x) {
+      const int p = e % kBelowDepth;
+      const int c = e / kBelowDepth;
+      Xs[e] = p < kd && c < mc ? Zc[f.first_col + k0 + p + static_cast<std::int64_t>(c) * ldz] : 0.0;
+    }
+    __syncthreads();
+    if (!active) continue;
+    const double* lrow = Lf + i + static_cast<std::int64_t>(k0) * R;
+    const double* xs = Xs + kBelowDepth * g * kForwardCarry;
+#pragma unroll 8
+    for (int p = 0; p < kd; ++p) {
+      const double l = lrow[static_cast<std::int64_t>(p) * R];
+#pragma unroll
+      for (int q = 0; q < kForwardCarry; ++q) acc[q] += l * xs[p + kBelowDepth * q];
+    }
+  }
+  if (!active) return;
+  const std::int32_t row = t.row_index[f.row_offset + i];
+#pragma unroll
+  for (int q = 0; q < kForwardCarry; ++q) {
+    const int c = g * kForwardCarry + q;
+    if (c < mc) atomicAdd(&Zc[row + static_cast<std::int64_t>(c) * ldz], -acc[q]);
+  }
 }
 
 /// The sum of `v` over the warp, in every lane.
@@ -451,30 +568,44 @@ std::size_t small_front_bytes(int rows) {
   return sizeof(double) * (r * (r + 1) / 2) + sizeof(int) * r;  // F, then its column starts
 }
 
-int prepare_multifrontal_kernels() {
+namespace {
+
+/// Shared memory, bytes, that forward_large_diag uses for a front of `cols` columns.
+std::size_t forward_large_bytes(int cols) {
+  return sizeof(double) * static_cast<std::size_t>(cols) * kForwardChunk;
+}
+
+/// Sets `kernel`'s dynamic shared memory limit to what its static shared memory leaves of `optin`.
+/// @return that limit, bytes
+template <typename Kernel>
+std::size_t allow_shared_memory(Kernel kernel, int optin) {
+  cudaFuncAttributes attributes{};
+  SOFTINV_GPU_CHECK(cudaFuncGetAttributes(&attributes, kernel));
+  const auto usable = static_cast<std::size_t>(optin) - attributes.sharedSizeBytes;
+  SOFTINV_GPU_CHECK(
+      cudaFuncSetAttribute(kernel, cudaFuncAttributeMaxDynamicSharedMemorySize, static_cast<int>(usable)));
+  return usable;
+}
+
+}  // namespace
+
+MultifrontalLimits prepare_multifrontal_kernels() {
   int device = 0;
   int optin = 0;
   SOFTINV_GPU_CHECK(cudaGetDevice(&device));
   SOFTINV_GPU_CHECK(cudaDeviceGetAttribute(&optin, cudaDevAttrMaxSharedMemoryPerBlockOptin, device));
   // Static and dynamic shared memory together may not exceed the opt-in limit.
-  cudaFuncAttributes factor{};
-  cudaFuncAttributes backward{};
-  SOFTINV_GPU_CHECK(cudaFuncGetAttributes(&factor, factor_small_fronts_kernel));
-  SOFTINV_GPU_CHECK(cudaFuncGetAttributes(&backward, backward_fronts_kernel));
-  cudaFuncAttributes forward{};
-  SOFTINV_GPU_CHECK(cudaFuncGetAttributes(&forward, forward_small_fronts_kernel));
-  SOFTINV_GPU_CHECK(cudaFuncSetAttribute(forward_small_fronts_kernel,
-                                         cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                         optin - static_cast<int>(forward.sharedSizeBytes)));
-  const auto usable = static_cast<std::size_t>(optin) - factor.sharedSizeBytes;
-  SOFTINV_GPU_CHECK(cudaFuncSetAttribute(
-      factor_small_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize, static_cast<int>(usable)));
-  SOFTINV_GPU_CHECK(cudaFuncSetAttribute(backward_fronts_kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                         optin - static_cast<int>(backward.sharedSizeBytes)));
-  const auto forward_usable = static_cast<std::size_t>(optin) - forward.sharedSizeBytes;
-  int rows = 1;
-  while (small_front_bytes(rows + 1) <= usable && forward_front_bytes(rows + 1) <= forward_usable) ++rows;
-  return rows;
+  const std::size_t factor = allow_shared_memory(factor_small_fronts_kernel, optin);
+  const std::size_t forward = allow_shared_memory(forward_small_fronts_kernel, optin);
+  const std::size_t diag = allow_shared_memory(forward_large_diag_kernel, optin);
+  allow_shared_memory(backward_fronts_kernel, optin);
+  MultifrontalLimits limits;
+  limits.small_front_rows = 1;
+  while (small_front_bytes(limits.small_front_rows + 1) <= factor &&
+         forward_front_bytes(limits.small_front_rows + 1) <= forward)
+    ++limits.small_front_rows;
+  limits.fused_solve_cols = static_cast<int>(diag / forward_large_bytes(1));
+  return limits;
 }
 
 void factor_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_rows,
@@ -504,13 +635,22 @@ void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front
   check_launch("forward_small_fronts_kernel");
 }
 
-void subtract_rows(const std::int32_t* rows, const double* T, int below, int m, double* Z, std::int64_t ldz,
-                   cudaStream_t stream) {
-  const std::int64_t count = static_cast<std::int64_t>(below) * m;
-  if (count == 0) return;
-  subtract_rows_kernel<<<static_cast<unsigned>((count + kThreads - 1) / kThreads), kThreads, 0, stream>>>(
-      rows, T, below, m, Z, ldz);
-  check_launch("subtract_rows_kernel");
+void forward_large_diag(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,
+                        const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream) {
+  if (count == 0 || m == 0) return;
+  const dim3 grid(static_cast<unsigned>(count),
+                  static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
+  forward_large_diag_kernel<<<grid, threads_for(static_cast<long long>(grid.x) * grid.y),
+                              forward_large_bytes(max_cols), stream>>>(t, front_list, L, Z, ldz, m);
+  check_launch("forward_large_diag_kernel");
+}
+
+void forward_below(const MultifrontalTables& t, const std::int32_t* tile_front, const std::int32_t* tile_row,
+                   int tiles, const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream) {
+  if (tiles == 0 || m == 0) return;
+  const dim3 grid(static_cast<unsigned>(tiles), static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
+  forward_below_kernel<<<grid, kBelowThreads, 0, stream>>>(t, tile_front, tile_row, L, Z, ldz, m);
+  check_launch("forward_below_kernel");
 }
 
 void backward_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,

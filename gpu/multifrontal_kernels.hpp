@@ -17,9 +17,18 @@ namespace softinv::gpu {
 /// Columns of the right-hand sides one block of forward_small_fronts handles.
 constexpr int kForwardChunk = 16;
 
-/// The largest front (rows) that factor_small_fronts takes on this device, and sets the kernels'
-/// shared-memory limits to the device's maximum. Throws CudaError.
-int prepare_multifrontal_kernels();
+/// Rows below a large front's diagonal block that one block of forward_below handles.
+constexpr int kBelowTileRows = 64;
+
+/// What one block's shared memory holds on this device.
+struct MultifrontalLimits {
+  int small_front_rows = 0;  ///< the largest front (rows) factor_small_fronts takes
+  int fused_solve_cols = 0;  ///< the widest diagonal block (columns) forward_large_diag takes
+};
+
+/// The device's limits, and sets the kernels' shared-memory limits to the device's maximum. Throws
+/// CudaError.
+MultifrontalLimits prepare_multifrontal_kernels();
 
 /// Shared memory, bytes, that factor_small_fronts uses for a front of `rows` rows.
 std::size_t small_front_bytes(int rows);
@@ -47,10 +56,19 @@ void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front
                           int max_rows, const double* L, double* Z, std::int64_t ldz, int m,
                           cudaStream_t stream);
 
-/// Z[rows[k], c] −= T[k + c · below] for k < below, c < m (a large front's update, T = L₂₁ X), by atomic
-/// adds: the large fronts of one level run side by side and may update the same rows.
-void subtract_rows(const std::int32_t* rows, const double* T, int below, int m, double* Z, std::int64_t ldz,
-                   cudaStream_t stream);
+/// Z ← L₁₁⁻¹ Z on the diagonal blocks of the (large) fronts of the list, one block per front and chunk of
+/// kForwardChunk right-hand sides, L read from global memory; their rows below are forward_below's.
+/// @param[in]     max_cols  the widest front of the list (sets the shared memory; at most
+///                          MultifrontalLimits::fused_solve_cols)
+/// @param[in,out] Z         (n × m, column-major, leading dimension ldz)
+void forward_large_diag(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,
+                        const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream);
+
+/// Z[below rows] −= L₂₁ X for tiles of kBelowTileRows rows below the diagonal blocks of large fronts (tile k:
+/// front tile_front[k], from its row tile_row[k] below the diagonal block), X the front's solved columns
+/// of Z; by atomic adds (the fronts of one level may update the same rows).
+void forward_below(const MultifrontalTables& t, const std::int32_t* tile_front, const std::int32_t* tile_row,
+                   int tiles, const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream);
 
 /// x ← L⁻ᵀ x restricted to the fronts of the list (one vector): each front's columns from its rows below
 /// (already final), then its diagonal block.

@@ -126,11 +126,27 @@ TEST(GpuBackends, MultifrontalLibraryPathIsEquivalentToReference) {
   expect_equivalent_to_reference([options] { return gpu::make_multifrontal_backend(options); });
 }
 
+/// The forward solves' diagonal blocks wider than 40 columns by cuBLAS trsm, the others by the batched
+/// kernel (both on one level, the side streams forked), then every one by cuBLAS (0).
+TEST(GpuBackends, MultifrontalWideFrontsAreEquivalentToReference) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  for (const int cols : {40, 0}) {
+    SCOPED_TRACE("fused_solve_cols " + std::to_string(cols));
+    gpu::MultifrontalOptions options;
+    options.small_front_rows = 24;
+    options.fused_solve_cols = cols;
+    expect_equivalent_to_reference([options] { return gpu::make_multifrontal_backend(options); });
+  }
+}
+
 TEST(GpuBackends, MultifrontalOptionsOutOfRangeAreRefused) {
   if (!gpu::compiled()) GTEST_SKIP() << "built without CUDA: the stub refuses every option set alike";
   gpu::MultifrontalOptions negative;
   negative.small_front_rows = -1;
   EXPECT_THROW(gpu::make_multifrontal_backend(negative), InvalidArgument);  // checked before the device
+  gpu::MultifrontalOptions negative_cols;
+  negative_cols.fused_solve_cols = -1;
+  EXPECT_THROW(gpu::make_multifrontal_backend(negative_cols), InvalidArgument);
   SOFTINV_SKIP_WITHOUT_DEVICE();
   gpu::MultifrontalOptions too_large;
   too_large.small_front_rows = 100000;  // no block's shared memory holds 100,000 rows
@@ -139,6 +155,14 @@ TEST(GpuBackends, MultifrontalOptionsOutOfRangeAreRefused) {
     ADD_FAILURE() << "small_front_rows 100000 was accepted";
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("got 100000"), std::string::npos) << e.what();
+  }
+  gpu::MultifrontalOptions too_wide;
+  too_wide.fused_solve_cols = 100000;  // nor 16 right-hand sides of a 100,000-column block
+  try {
+    gpu::make_multifrontal_backend(too_wide);
+    ADD_FAILURE() << "fused_solve_cols 100000 was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("fused_solve_cols: expected 0.."), std::string::npos) << e.what();
   }
 }
 
