@@ -24,16 +24,16 @@ __global__ void gather_values_kernel(const double* in, const std::int32_t* index
   if (k < count) out[k] = in[index[k]];
 }
 
-// One thread per row of H: rows are short (a contact or cable row touches a few nodes).
+// A warp per row of H, its lanes along the row (an effector on a node set's barycentre is a long row).
 __global__ void scatter_transposed_rows_kernel(std::int32_t rows, const std::int32_t* row_ptr,
                                                const std::int32_t* col_index, const double* values,
                                                const std::int32_t* row_of_col, double* B, std::int64_t ld) {
-  const std::int32_t r = blockIdx.x * blockDim.x + threadIdx.x;
+  const std::int64_t r = (blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x) / 32;
   if (r >= rows) return;
-  for (std::int32_t k = row_ptr[r]; k < row_ptr[r + 1]; ++k) {
+  for (std::int32_t k = row_ptr[r] + static_cast<std::int32_t>(threadIdx.x % 32); k < row_ptr[r + 1]; k += 32) {
     const std::int32_t j = col_index[k];
     const std::int64_t i = row_of_col != nullptr ? row_of_col[j] : j;
-    B[i + static_cast<std::int64_t>(r) * ld] = values[k];
+    B[i + r * ld] = values[k];
   }
 }
 
@@ -57,8 +57,8 @@ void scatter_transposed_rows(std::int32_t rows, const std::int32_t* row_ptr, con
                              const double* values, const std::int32_t* row_of_col, double* B, std::int64_t ld,
                              cudaStream_t stream) {
   if (rows == 0) return;
-  scatter_transposed_rows_kernel<<<blocks_for(rows), kThreads, 0, stream>>>(rows, row_ptr, col_index, values,
-                                                                            row_of_col, B, ld);
+  scatter_transposed_rows_kernel<<<blocks_for(32 * static_cast<std::int64_t>(rows)), kThreads, 0, stream>>>(
+      rows, row_ptr, col_index, values, row_of_col, B, ld);
   check_launch("scatter_transposed_rows_kernel");
 }
 

@@ -359,17 +359,49 @@ __global__ void __launch_bounds__(kMaxThreads)
     atomicAdd(&Zc[rows[e % B] + static_cast<std::int64_t>(e / B) * ldz], -Y[(e / B) * B + e % B]);
 }
 
+/// Panel width of forward_large_diag: a warp's lanes hold one panel's rows.
+constexpr int kDiagPanel = 32;
+/// Elements of a kDiagPanel² block each thread stages (blocks have at least kThreads threads).
+constexpr int kDiagStage = kDiagPanel * kDiagPanel / kThreads;
+
+/// The lower triangle of L(j0 .. j0 + nb, j0 .. j0 + nb) (zero elsewhere in the kDiagPanel² block), as
+/// element k · blockDim.x + threadIdx.x of the block column-major: the loads of stage_diag_block.
+__device__ void load_diag_block(const double* Lf, int R, int j0, int nb, double (&v)[kDiagStage]) {
+#pragma unroll
+  for (int k = 0; k < kDiagStage; ++k) {
+    const int e = k * static_cast<int>(blockDim.x) + static_cast<int>(threadIdx.x);
+    const int r = e % kDiagPanel;
+    const int p = e / kDiagPanel;
+    v[k] = e < kDiagPanel * kDiagPanel && r < nb && p <= r ? Lf[j0 + r + static_cast<std::int64_t>(j0 + p) * R]
+                                                          : 0.0;
+  }
+}
+
+/// Stores load_diag_block's values to D (kDiagPanel², column-major) and their diagonal's reciprocals to
+/// Dinv.
+__device__ void store_diag_block(const double (&v)[kDiagStage], int nb, double* D, double* Dinv) {
+#pragma unroll
+  for (int k = 0; k < kDiagStage; ++k) {
+    const int e = k * static_cast<int>(blockDim.x) + static_cast<int>(threadIdx.x);
+    if (e >= kDiagPanel * kDiagPanel) break;
+    D[e] = v[k];
+    if (e % kDiagPanel == e / kDiagPanel && e % kDiagPanel < nb) Dinv[e % kDiagPanel] = 1.0 / v[k];
+  }
+}
+
 /// One block per (large front, chunk of kForwardChunk right-hand sides): the front's diagonal block
-/// X ← L₁₁⁻¹ X by panels of kPanel columns, X (cols × chunk) in shared memory, the panel's triangle staged
-/// in shared memory and solved by a warp per right-hand side (shuffles), the front's later rows updated a
-/// row and kForwardCarry right-hand sides per thread, L read from global memory (coalesced down its
-/// columns). The rows below are forward_below_kernel's.
+/// X ← L₁₁⁻¹ X by panels of kDiagPanel columns, X (cols × chunk) in shared memory. Per panel: each thread
+/// loads, into registers, its first row of the update and its share of the next panel's triangle, then a
+/// warp per right-hand side solves the panel's triangle (shuffles; the triangle staged in shared memory
+/// the panel before) while those loads land; then the front's later rows are updated, a row and
+/// kForwardCarry right-hand sides per thread, L read from global memory (coalesced down its columns). Two
+/// barriers a panel. The rows below are forward_below_kernel's.
 __global__ void __launch_bounds__(kMaxThreads)
     forward_large_diag_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
                               double* Z, std::int64_t ldz, int m) {
   extern __shared__ double X[];  // X[c * C + j]: right-hand side c of the chunk, the front's column j
-  __shared__ double D[kPanel * kPanel];
-  __shared__ double Dinv[kPanel];
+  __shared__ double D[2][kDiagPanel * kDiagPanel];  // this panel's triangle and the next one's
+  __shared__ double Dinv[2][kDiagPanel];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
   const int C = f.cols;
@@ -380,42 +412,51 @@ __global__ void __launch_bounds__(kMaxThreads)
   double* Zc = Z + static_cast<std::int64_t>(c0) * ldz + f.first_col;
   const int lane = static_cast<int>(threadIdx.x % 32);
   for (int e = threadIdx.x; e < C * mc; e += blockDim.x) X[e] = Zc[e % C + static_cast<std::int64_t>(e / C) * ldz];
-  for (int j0 = 0; j0 < C; j0 += kPanel) {
-    const int nb = min(kPanel, C - j0);
-    __syncthreads();  // the previous panel's D is read, X's updates are done
-    for (int e = threadIdx.x; e < kPanel * kPanel; e += blockDim.x) {
-      const int r = e % kPanel;
-      const int p = e / kPanel;
-      const double v = r < nb && p <= r ? Lf[j0 + r + static_cast<std::int64_t>(j0 + p) * R] : 0.0;
-      D[e] = v;
-      if (r == p && r < nb) Dinv[r] = 1.0 / v;
+  double staged[kDiagStage];
+  load_diag_block(Lf, R, 0, min(kDiagPanel, C), staged);
+  store_diag_block(staged, min(kDiagPanel, C), D[0], Dinv[0]);
+  __syncthreads();
+  int buf = 0;
+  for (int j0 = 0; j0 < C; j0 += kDiagPanel, buf ^= 1) {
+    const int nb = min(kDiagPanel, C - j0);
+    const int w = C - j0 - nb;  // the front's later columns
+    const int next_nb = min(kDiagPanel, w);
+    // Loads for later in this panel, issued before the triangle so that they land during it.
+    double lfirst[kDiagPanel];
+    const int first = static_cast<int>(threadIdx.x);
+    if (first < w * groups) {
+      const double* lrow = Lf + j0 + nb + first % w + static_cast<std::int64_t>(j0) * R;
+#pragma unroll
+      for (int p = 0; p < kDiagPanel; ++p) lfirst[p] = p < nb ? lrow[static_cast<std::int64_t>(p) * R] : 0.0;
     }
-    __syncthreads();
+    if (w > 0) load_diag_block(Lf, R, j0 + nb, next_nb, staged);
+    const double* Dp = D[buf];
+    const double* Dinvp = Dinv[buf];
     for (int c = static_cast<int>(threadIdx.x / 32); c < mc; c += static_cast<int>(blockDim.x / 32)) {
       double v = lane < nb ? X[c * C + j0 + lane] : 0.0;
       for (int r = 0; r < nb; ++r) {
-        const double xr = __shfl_sync(0xffffffffU, v, r) * Dinv[r];
+        const double xr = __shfl_sync(0xffffffffU, v, r) * Dinvp[r];
         if (lane == r)
           v = xr;
-        else if (lane > r && lane < nb)
-          v -= D[lane + kPanel * r] * xr;
+        else if (lane > r)
+          v -= Dp[lane + kDiagPanel * r] * xr;  // zero past nb
       }
       if (lane < nb) X[c * C + j0 + lane] = v;
     }
-    __syncthreads();
-    const int w = C - j0 - nb;  // the front's later columns
-    for (int e = threadIdx.x; e < w * groups; e += blockDim.x) {
+    if (w > 0) store_diag_block(staged, next_nb, D[buf ^ 1], Dinv[buf ^ 1]);  // read after the barrier
+    __syncthreads();  // the panel's X is solved
+    for (int e = first; e < w * groups; e += blockDim.x) {
       const int r = e % w;
       const int g = e / w;
-      const double* lrow = Lf + j0 + nb + r + static_cast<std::int64_t>(j0) * R;
       int cols[kForwardCarry];
 #pragma unroll
       for (int q = 0; q < kForwardCarry; ++q) cols[q] = min(g * kForwardCarry + q, mc - 1) * C + j0;
       double acc[kForwardCarry] = {};
+      const double* lrow = Lf + j0 + nb + r + static_cast<std::int64_t>(j0) * R;
 #pragma unroll
-      for (int p = 0; p < kPanel; ++p) {
+      for (int p = 0; p < kDiagPanel; ++p) {
         if (p >= nb) break;
-        const double l = lrow[static_cast<std::int64_t>(p) * R];
+        const double l = e == first ? lfirst[p] : lrow[static_cast<std::int64_t>(p) * R];
 #pragma unroll
         for (int q = 0; q < kForwardCarry; ++q) acc[q] += l * X[cols[q] + p];
       }
@@ -426,8 +467,8 @@ __global__ void __launch_bounds__(kMaxThreads)
         X[c * C + j0 + nb + r] -= acc[q];
       }
     }
+    __syncthreads();  // X's later rows are updated before the next panel's triangle
   }
-  __syncthreads();
   for (int e = threadIdx.x; e < C * mc; e += blockDim.x) Zc[e % C + static_cast<std::int64_t>(e / C) * ldz] = X[e];
 }
 

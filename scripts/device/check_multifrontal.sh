@@ -6,7 +6,8 @@
 # Writes $OUT/sanitizer.log, $OUT/phases_<body>[_<backend>].txt and $OUT/ncu_<body>.txt.
 # Usage (repo root, on the device): bash scripts/device/check_multifrontal.sh
 # Env: STEPS ("sanitize ncu"; "phases" times the bodies' phases without ncu), BODIES ("trunk cup"; also
-# "box"), PHASE_BACKENDS ("gpu-multifrontal"; the phases of each, side by side), NCU_REPEAT (3), NCU_TIMEOUT (150 s)
+# "box"), PHASE_BACKENDS ("gpu-multifrontal"; the phases of each, side by side), NCU_REPEAT (3), NCU_TIMEOUT (150 s),
+# NCU_CACHE ("all": ncu flushes the caches before each kernel; "none" keeps them warm, as in a real step)
 set -uo pipefail
 dir=/tmp/softinv/all
 out=${OUT:-/tmp/softinv/out}
@@ -21,22 +22,23 @@ if [[ "$steps" == *" sanitize "* ]]; then
   done
 fi
 if [[ "$steps" == *" ncu "* || "$steps" == *" phases "* ]]; then
-  "$dir/softinv" mesh generate cup --out /tmp/softinv/cup.vtk > /dev/null
   for body in ${BODIES:-trunk cup}; do
     case "$body" in
       trunk) args=(--mesh "$dir/shared/meshes/trunk.vtk" --fix "z<20") ;;
-      cup) args=(--mesh /tmp/softinv/cup.vtk --fix "z<0.000001" --young 500) ;;
+      cup) "$dir/softinv" mesh generate cup --out /tmp/softinv/cup.vtk > /dev/null
+        args=(--mesh /tmp/softinv/cup.vtk --fix "z<0.000001" --young 500) ;;
       box) "$dir/softinv" mesh generate box --nodes 20000 --out /tmp/softinv/box.vtk > /dev/null
         args=(--mesh /tmp/softinv/box.vtk --fix "x<1") ;;
       *) echo "unknown body $body"; continue ;;
     esac
     for backend in ${PHASE_BACKENDS:-gpu-multifrontal}; do
-      suffix=$([ "$backend" = gpu-multifrontal ] && echo "" || echo "_$backend")
+      suffix=""
+      if [ "$backend" != gpu-multifrontal ]; then suffix="_$backend"; fi
       "$dir/softinv" compliance "${args[@]}" --backend "$backend" --repeat 20 2>&1 | tail -6 > "$out/phases_$body$suffix.txt"
       echo "$body, $backend: phases (median of 20):"
       cat "$out/phases_$body$suffix.txt"
     done
-    [[ "$steps" == *" ncu "* ]] && timeout "${NCU_TIMEOUT:-150}" ncu --clock-control none --print-summary per-kernel \
+    [[ "$steps" == *" ncu "* ]] && timeout "${NCU_TIMEOUT:-150}" ncu --clock-control none --cache-control "${NCU_CACHE:-all}" --print-summary per-kernel \
       --metrics gpu__time_duration.sum "$dir/softinv" compliance "${args[@]}" --backend gpu-multifrontal \
       --repeat "${NCU_REPEAT:-3}" > "$out/ncu_$body.txt" 2>&1 &&
       echo "$body: $(grep -c 'gpu__time_duration' "$out/ncu_$body.txt") kernels in ncu_$body.txt"
