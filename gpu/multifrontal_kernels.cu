@@ -23,7 +23,7 @@ int threads_for(long long blocks) { return blocks >= kManyBlocks ? kThreads : kM
 /// Blocks per task of assemble_front (a task: A's entries, or one child's update matrix).
 constexpr int kAssembleBlocks = 32;
 
-/// Panel width of the blocked Cholesky of a small front and of the forward solve.
+/// Panel width of the blocked Cholesky of a small front.
 constexpr int kPanel = 16;
 
 /// A small front in shared memory: its packed lower triangle F, column j holding rows j .. R − 1, and the
@@ -272,94 +272,10 @@ __global__ void assemble_front_kernel(MultifrontalTables t, std::int32_t front, 
   }
 }
 
-/// Right-hand sides one thread of forward_small_fronts' update carries (register blocking).
+/// Right-hand sides one thread of the forward kernels' updates carries (register blocking).
 constexpr int kForwardCarry = 4;
 
-/// One block per (front, chunk of kForwardChunk right-hand sides), the front's columns by panels of kPanel:
-/// the panel's rows of L staged in shared memory (with its diagonal's reciprocals), its triangle solved by
-/// each warp for whole right-hand sides (shuffles), then the front's later rows updated and the rows below
-/// accumulated, a row and kForwardCarry right-hand sides per thread; those are added to Z with atomic adds
-/// at the end (fronts of one level may share them). Shared memory: 2 · rows · kForwardChunk doubles (X and
-/// Y), plus the panel's (rows − j0) × kPanel.
-__global__ void __launch_bounds__(kMaxThreads)
-    forward_small_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
-                                double* Z, std::int64_t ldz, int m) {
-  extern __shared__ double smem[];
-  __shared__ double Pinv[kPanel];
-  const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
-  const int R = f.rows;
-  const int C = f.cols;
-  const int B = R - C;
-  double* X = smem;                   // X[c * C + j]: right-hand side c of the chunk, the front's column j
-  double* Y = X + C * kForwardChunk;  // Y[c * B + k]: what the front subtracts from its row k below
-  double* P = Y + B * kForwardChunk;  // the panel: P[r + (R − j0) · p] = L(j0 + r, j0 + p)
-  const int c0 = static_cast<int>(blockIdx.y) * kForwardChunk;
-  const int mc = min(kForwardChunk, m - c0);
-  const int groups = (mc + kForwardCarry - 1) / kForwardCarry;
-  const double* Lf = L + f.x_offset;
-  double* Zc = Z + static_cast<std::int64_t>(c0) * ldz;
-  const int lane = static_cast<int>(threadIdx.x % 32);
-  for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
-    X[e] = Zc[f.first_col + e % C + static_cast<std::int64_t>(e / C) * ldz];
-  for (int e = threadIdx.x; e < B * mc; e += blockDim.x) Y[e] = 0.0;
-  for (int j0 = 0; j0 < C; j0 += kPanel) {
-    const int nb = min(kPanel, C - j0);
-    const int ld = R - j0;
-    __syncthreads();  // the previous panel is read
-    for (int e = threadIdx.x; e < ld * nb; e += blockDim.x) {
-      const int r = e % ld;
-      const int p = e / ld;
-      const double v = Lf[j0 + r + static_cast<std::int64_t>(j0 + p) * R];
-      P[e] = v;
-      if (r == p) Pinv[p] = 1.0 / v;
-    }
-    __syncthreads();
-    for (int c = static_cast<int>(threadIdx.x / 32); c < mc; c += static_cast<int>(blockDim.x / 32)) {
-      double v = lane < nb ? X[c * C + j0 + lane] : 0.0;
-      for (int r = 0; r < nb; ++r) {
-        const double xr = __shfl_sync(0xffffffffU, v, r) * Pinv[r];
-        if (lane == r)
-          v = xr;
-        else if (lane > r && lane < nb)
-          v -= P[lane + ld * r] * xr;
-      }
-      if (lane < nb) X[c * C + j0 + lane] = v;
-    }
-    __syncthreads();
-    const int w = C - j0 - nb;  // the front's own later rows, then its rows below
-    for (int e = threadIdx.x; e < (w + B) * groups; e += blockDim.x) {
-      const int r = e % (w + B);
-      const int g = e / (w + B);
-      const double* lrow = P + nb + r;  // row j0 + nb + r of the panel
-      int cols[kForwardCarry];
-#pragma unroll
-      for (int q = 0; q < kForwardCarry; ++q) cols[q] = min(g * kForwardCarry + q, mc - 1) * C + j0;
-      double acc[kForwardCarry] = {};
-      for (int p = 0; p < nb; ++p) {
-        const double l = lrow[ld * p];
-#pragma unroll
-        for (int q = 0; q < kForwardCarry; ++q) acc[q] += l * X[cols[q] + p];
-      }
-#pragma unroll
-      for (int q = 0; q < kForwardCarry; ++q) {
-        const int c = g * kForwardCarry + q;
-        if (c >= mc) break;
-        if (r < w)
-          X[c * C + j0 + nb + r] -= acc[q];
-        else
-          Y[c * B + r - w] += acc[q];
-      }
-    }
-  }
-  __syncthreads();
-  for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
-    Zc[f.first_col + e % C + static_cast<std::int64_t>(e / C) * ldz] = X[e];
-  const std::int32_t* rows = t.row_index + f.row_offset + C;
-  for (int e = threadIdx.x; e < B * mc; e += blockDim.x)
-    atomicAdd(&Zc[rows[e % B] + static_cast<std::int64_t>(e / B) * ldz], -Y[(e / B) * B + e % B]);
-}
-
-/// Panel width of forward_large_diag: a warp's lanes hold one panel's rows.
+/// Panel width of forward_fronts_kernel: a warp's lanes hold one panel's rows.
 constexpr int kDiagPanel = 32;
 /// Elements of a kDiagPanel² block each thread stages (blocks have at least kThreads threads).
 constexpr int kDiagStage = kDiagPanel * kDiagPanel / kThreads;
@@ -389,22 +305,27 @@ __device__ void store_diag_block(const double (&v)[kDiagStage], int nb, double* 
   }
 }
 
-/// One block per (large front, chunk of kForwardChunk right-hand sides): the front's diagonal block
+/// One block per (front, chunk of kForwardChunk right-hand sides): the front's diagonal block
 /// X ← L₁₁⁻¹ X by panels of kDiagPanel columns, X (cols × chunk) in shared memory. Per panel: each thread
 /// loads, into registers, its first row of the update and its share of the next panel's triangle, then a
 /// warp per right-hand side solves the panel's triangle (shuffles; the triangle staged in shared memory
 /// the panel before) while those loads land; then the front's later rows are updated, a row and
 /// kForwardCarry right-hand sides per thread, L read from global memory (coalesced down its columns). Two
-/// barriers a panel. The rows below are forward_below_kernel's.
+/// barriers a panel. kBelow (the small fronts): the rows below too, accumulated in shared memory (Y) and
+/// subtracted from Z by atomic adds at the end (fronts of one level may share them); else (the large
+/// fronts) they are forward_below_kernel's.
+template <bool kBelow>
 __global__ void __launch_bounds__(kMaxThreads)
-    forward_large_diag_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L,
-                              double* Z, std::int64_t ldz, int m) {
+    forward_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L, double* Z,
+                          std::int64_t ldz, int m) {
   extern __shared__ double X[];  // X[c * C + j]: right-hand side c of the chunk, the front's column j
   __shared__ double D[2][kDiagPanel * kDiagPanel];  // this panel's triangle and the next one's
   __shared__ double Dinv[2][kDiagPanel];
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
   const int C = f.cols;
+  const int B = kBelow ? R - C : 0;  // the rows below this kernel updates
+  double* Y = X + C * kForwardChunk;  // Y[c * B + k]: what the front subtracts from its row k below
   const int c0 = static_cast<int>(blockIdx.y) * kForwardChunk;
   const int mc = min(kForwardChunk, m - c0);
   const int groups = (mc + kForwardCarry - 1) / kForwardCarry;
@@ -412,6 +333,7 @@ __global__ void __launch_bounds__(kMaxThreads)
   double* Zc = Z + static_cast<std::int64_t>(c0) * ldz + f.first_col;
   const int lane = static_cast<int>(threadIdx.x % 32);
   for (int e = threadIdx.x; e < C * mc; e += blockDim.x) X[e] = Zc[e % C + static_cast<std::int64_t>(e / C) * ldz];
+  for (int e = threadIdx.x; e < B * mc; e += blockDim.x) Y[e] = 0.0;
   double staged[kDiagStage];
   load_diag_block(Lf, R, 0, min(kDiagPanel, C), staged);
   store_diag_block(staged, min(kDiagPanel, C), D[0], Dinv[0]);
@@ -420,12 +342,13 @@ __global__ void __launch_bounds__(kMaxThreads)
   for (int j0 = 0; j0 < C; j0 += kDiagPanel, buf ^= 1) {
     const int nb = min(kDiagPanel, C - j0);
     const int w = C - j0 - nb;  // the front's later columns
+    const int wb = w + B;       // and its rows below
     const int next_nb = min(kDiagPanel, w);
     // Loads for later in this panel, issued before the triangle so that they land during it.
     double lfirst[kDiagPanel];
     const int first = static_cast<int>(threadIdx.x);
-    if (first < w * groups) {
-      const double* lrow = Lf + j0 + nb + first % w + static_cast<std::int64_t>(j0) * R;
+    if (first < wb * groups) {
+      const double* lrow = Lf + j0 + nb + first % wb + static_cast<std::int64_t>(j0) * R;
 #pragma unroll
       for (int p = 0; p < kDiagPanel; ++p) lfirst[p] = p < nb ? lrow[static_cast<std::int64_t>(p) * R] : 0.0;
     }
@@ -445,9 +368,9 @@ __global__ void __launch_bounds__(kMaxThreads)
     }
     if (w > 0) store_diag_block(staged, next_nb, D[buf ^ 1], Dinv[buf ^ 1]);  // read after the barrier
     __syncthreads();  // the panel's X is solved
-    for (int e = first; e < w * groups; e += blockDim.x) {
-      const int r = e % w;
-      const int g = e / w;
+    for (int e = first; e < wb * groups; e += blockDim.x) {
+      const int r = e % wb;
+      const int g = e / wb;
       int cols[kForwardCarry];
 #pragma unroll
       for (int q = 0; q < kForwardCarry; ++q) cols[q] = min(g * kForwardCarry + q, mc - 1) * C + j0;
@@ -464,12 +387,21 @@ __global__ void __launch_bounds__(kMaxThreads)
       for (int q = 0; q < kForwardCarry; ++q) {
         const int c = g * kForwardCarry + q;
         if (c >= mc) break;
-        X[c * C + j0 + nb + r] -= acc[q];
+        if (r < w)
+          X[c * C + j0 + nb + r] -= acc[q];
+        else
+          Y[c * B + r - w] += acc[q];
       }
     }
     __syncthreads();  // X's later rows are updated before the next panel's triangle
   }
   for (int e = threadIdx.x; e < C * mc; e += blockDim.x) Zc[e % C + static_cast<std::int64_t>(e / C) * ldz] = X[e];
+  if constexpr (kBelow) {
+    const std::int32_t* rows = t.row_index + f.row_offset + C;
+    double* Zb = Z + static_cast<std::int64_t>(c0) * ldz;
+    for (int e = threadIdx.x; e < B * mc; e += blockDim.x)
+      atomicAdd(&Zb[rows[e % B] + static_cast<std::int64_t>(e / B) * ldz], -Y[e]);
+  }
 }
 
 /// Rows of one tile of forward_below_kernel, and the depth of its staged slice of X.
@@ -601,7 +533,7 @@ __global__ void __launch_bounds__(kMaxThreads)
 }  // namespace
 
 std::size_t forward_front_bytes(int rows) {
-  return sizeof(double) * static_cast<std::size_t>(rows) * (2 * kForwardChunk + kPanel);
+  return sizeof(double) * static_cast<std::size_t>(rows) * kForwardChunk;  // X and Y
 }
 
 std::size_t small_front_bytes(int rows) {
@@ -637,8 +569,8 @@ MultifrontalLimits prepare_multifrontal_kernels() {
   SOFTINV_GPU_CHECK(cudaDeviceGetAttribute(&optin, cudaDevAttrMaxSharedMemoryPerBlockOptin, device));
   // Static and dynamic shared memory together may not exceed the opt-in limit.
   const std::size_t factor = allow_shared_memory(factor_small_fronts_kernel, optin);
-  const std::size_t forward = allow_shared_memory(forward_small_fronts_kernel, optin);
-  const std::size_t diag = allow_shared_memory(forward_large_diag_kernel, optin);
+  const std::size_t forward = allow_shared_memory(forward_fronts_kernel<true>, optin);
+  const std::size_t diag = allow_shared_memory(forward_fronts_kernel<false>, optin);
   allow_shared_memory(backward_fronts_kernel, optin);
   MultifrontalLimits limits;
   limits.small_front_rows = 1;
@@ -671,9 +603,9 @@ void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front
   const dim3 grid(static_cast<unsigned>(count),
                   static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
   const std::size_t bytes = forward_front_bytes(max_rows);
-  forward_small_fronts_kernel<<<grid, threads_for(static_cast<long long>(grid.x) * grid.y), bytes, stream>>>(
+  forward_fronts_kernel<true><<<grid, threads_for(static_cast<long long>(grid.x) * grid.y), bytes, stream>>>(
       t, front_list, L, Z, ldz, m);
-  check_launch("forward_small_fronts_kernel");
+  check_launch("forward_fronts_kernel (small fronts)");
 }
 
 void forward_large_diag(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,
@@ -681,9 +613,9 @@ void forward_large_diag(const MultifrontalTables& t, const std::int32_t* front_l
   if (count == 0 || m == 0) return;
   const dim3 grid(static_cast<unsigned>(count),
                   static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
-  forward_large_diag_kernel<<<grid, threads_for(static_cast<long long>(grid.x) * grid.y),
-                              forward_large_bytes(max_cols), stream>>>(t, front_list, L, Z, ldz, m);
-  check_launch("forward_large_diag_kernel");
+  forward_fronts_kernel<false><<<grid, threads_for(static_cast<long long>(grid.x) * grid.y),
+                                 forward_large_bytes(max_cols), stream>>>(t, front_list, L, Z, ldz, m);
+  check_launch("forward_fronts_kernel (large fronts' diagonal blocks)");
 }
 
 void forward_below(const MultifrontalTables& t, const std::int32_t* tile_front, const std::int32_t* tile_row,
