@@ -30,7 +30,8 @@ __global__ void scatter_transposed_rows_kernel(std::int32_t rows, const std::int
                                                const std::int32_t* row_of_col, double* B, std::int64_t ld) {
   const std::int64_t r = (blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x) / 32;
   if (r >= rows) return;
-  for (std::int32_t k = row_ptr[r] + static_cast<std::int32_t>(threadIdx.x % 32); k < row_ptr[r + 1]; k += 32) {
+  for (std::int32_t k = row_ptr[r] + static_cast<std::int32_t>(threadIdx.x % 32); k < row_ptr[r + 1];
+       k += 32) {
     const std::int32_t j = col_index[k];
     const std::int64_t i = row_of_col != nullptr ? row_of_col[j] : j;
     B[i + r * ld] = values[k];

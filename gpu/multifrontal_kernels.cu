@@ -288,8 +288,9 @@ __device__ void load_diag_block(const double* Lf, int R, int j0, int nb, double 
     const int e = k * static_cast<int>(blockDim.x) + static_cast<int>(threadIdx.x);
     const int r = e % kDiagPanel;
     const int p = e / kDiagPanel;
-    v[k] = e < kDiagPanel * kDiagPanel && r < nb && p <= r ? Lf[j0 + r + static_cast<std::int64_t>(j0 + p) * R]
-                                                          : 0.0;
+    v[k] = e < kDiagPanel * kDiagPanel && r < nb && p <= r
+               ? Lf[j0 + r + static_cast<std::int64_t>(j0 + p) * R]
+               : 0.0;
   }
 }
 
@@ -324,7 +325,7 @@ __global__ void __launch_bounds__(kMaxThreads)
   const MultifrontalFront f = t.fronts[front_list[blockIdx.x]];
   const int R = f.rows;
   const int C = f.cols;
-  const int B = kBelow ? R - C : 0;  // the rows below this kernel updates
+  const int B = kBelow ? R - C : 0;   // the rows below this kernel updates
   double* Y = X + C * kForwardChunk;  // Y[c * B + k]: what the front subtracts from its row k below
   const int c0 = static_cast<int>(blockIdx.y) * kForwardChunk;
   const int mc = min(kForwardChunk, m - c0);
@@ -332,7 +333,8 @@ __global__ void __launch_bounds__(kMaxThreads)
   const double* Lf = L + f.x_offset;
   double* Zc = Z + static_cast<std::int64_t>(c0) * ldz + f.first_col;
   const int lane = static_cast<int>(threadIdx.x % 32);
-  for (int e = threadIdx.x; e < C * mc; e += blockDim.x) X[e] = Zc[e % C + static_cast<std::int64_t>(e / C) * ldz];
+  for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
+    X[e] = Zc[e % C + static_cast<std::int64_t>(e / C) * ldz];
   for (int e = threadIdx.x; e < B * mc; e += blockDim.x) Y[e] = 0.0;
   double staged[kDiagStage];
   load_diag_block(Lf, R, 0, min(kDiagPanel, C), staged);
@@ -367,7 +369,7 @@ __global__ void __launch_bounds__(kMaxThreads)
       if (lane < nb) X[c * C + j0 + lane] = v;
     }
     if (w > 0) store_diag_block(staged, next_nb, D[buf ^ 1], Dinv[buf ^ 1]);  // read after the barrier
-    __syncthreads();  // the panel's X is solved
+    __syncthreads();                                                          // the panel's X is solved
     for (int e = first; e < wb * groups; e += blockDim.x) {
       const int r = e % wb;
       const int g = e / wb;
@@ -395,7 +397,8 @@ __global__ void __launch_bounds__(kMaxThreads)
     }
     __syncthreads();  // X's later rows are updated before the next panel's triangle
   }
-  for (int e = threadIdx.x; e < C * mc; e += blockDim.x) Zc[e % C + static_cast<std::int64_t>(e / C) * ldz] = X[e];
+  for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
+    Zc[e % C + static_cast<std::int64_t>(e / C) * ldz] = X[e];
   if constexpr (kBelow) {
     const std::int32_t* rows = t.row_index + f.row_offset + C;
     double* Zb = Z + static_cast<std::int64_t>(c0) * ldz;
@@ -613,15 +616,17 @@ void forward_large_diag(const MultifrontalTables& t, const std::int32_t* front_l
   if (count == 0 || m == 0) return;
   const dim3 grid(static_cast<unsigned>(count),
                   static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
-  forward_fronts_kernel<false><<<grid, threads_for(static_cast<long long>(grid.x) * grid.y),
-                                 forward_large_bytes(max_cols), stream>>>(t, front_list, L, Z, ldz, m);
+  forward_fronts_kernel<false>
+      <<<grid, threads_for(static_cast<long long>(grid.x) * grid.y), forward_large_bytes(max_cols), stream>>>(
+          t, front_list, L, Z, ldz, m);
   check_launch("forward_fronts_kernel (large fronts' diagonal blocks)");
 }
 
 void forward_below(const MultifrontalTables& t, const std::int32_t* tile_front, const std::int32_t* tile_row,
                    int tiles, const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream) {
   if (tiles == 0 || m == 0) return;
-  const dim3 grid(static_cast<unsigned>(tiles), static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
+  const dim3 grid(static_cast<unsigned>(tiles),
+                  static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
   forward_below_kernel<<<grid, kBelowThreads, 0, stream>>>(t, tile_front, tile_row, L, Z, ldz, m);
   check_launch("forward_below_kernel");
 }
