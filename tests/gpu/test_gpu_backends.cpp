@@ -118,7 +118,8 @@ TEST(GpuBackends, MultifrontalIsEquivalentToReference) {
   expect_equivalent_to_reference(BackendKind::GpuMultifrontal);
 }
 
-/// Fronts above 24 rows go to cuSOLVER potrf and cuBLAS trsm / gemm / syrk: most of every body's fronts.
+/// Fronts above 24 rows go to cuSOLVER potrf and cuBLAS trsm / syrk, and in the solves to the large
+/// fronts' batched kernels: most of every body's fronts.
 TEST(GpuBackends, MultifrontalLibraryPathIsEquivalentToReference) {
   SOFTINV_SKIP_WITHOUT_DEVICE();
   gpu::MultifrontalOptions options;
