@@ -3,10 +3,10 @@
 /// analysis is CHOLMOD's, on the host, once per pattern (multifrontal_plan.hpp). Each step the fronts are
 /// factorised level by level, leaves first: the small ones of a level in one launch, one block each in shared
 /// memory (multifrontal_kernels.hpp); the large ones by one assembly launch and cuSOLVER potrf, cuBLAS trsm
-/// and syrk each. Z = L⁻¹ P Hᵀ by the same levels (the small fronts' blocks, cuBLAS trsm and gemm for the
-/// large ones' diagonal blocks by one batched launch a level, or cuBLAS trsm for the widest, and their rows
-/// below by another), W = Zᵀ Z by one SYRK. The large fronts of a level run on side streams
-/// (stream_branches.hpp), a few at a time. Only A's values, H, W and the vectors cross the bus.
+/// and syrk each. Z = L⁻¹ P Hᵀ by the same levels (the small fronts' blocks; the large ones' diagonal blocks
+/// by one batched launch a level, or cuBLAS trsm for the widest, and their rows below by another), W = Zᵀ Z
+/// by one SYRK. The large fronts of a level run on side streams (stream_branches.hpp), a few at a time.
+/// Only A's values, H, W and the vectors cross the bus.
 
 #include <algorithm>
 #include <chrono>
