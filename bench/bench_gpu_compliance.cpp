@@ -270,25 +270,28 @@ std::vector<std::pair<std::string, softinv::gpu::CudssOptions>> cudss_variants()
   return v;
 }
 
-/// Registers `<prefix>/<scene>/<variant>` for every scene and variant: the 60k and 20k boxes 10 iterations,
-/// the others for 0.3 s.
+/// Registers `<prefix>/<scene>/<variant>` for every scene and variant (and `…/threads`, a host thread per
+/// body, on TrunkAndCup): the 60k and 20k boxes 10 iterations, the others for 0.3 s.
 void register_variants(const std::string& prefix, BackendKind kind,
                        const std::vector<std::pair<std::string, BackendMaker>>& variants) {
-  for (const char* scene_name : {"TrunkAndCup", "Box6k", "Box20k", "Box60k"}) {
+  for (const char* scene_name : {"TrunkAndCup", "TrunkAndCupMerged", "Box6k", "Box20k", "Box60k"}) {
     const bool large = std::string(scene_name) == "Box60k" || std::string(scene_name) == "Box20k";
-    for (const auto& [variant, make] : variants) {
-      const std::string name = prefix + "/" + scene_name + "/" + variant;
-      auto* b = benchmark::RegisterBenchmark(name.c_str(),
-                                             [scene_name, kind, make = make](benchmark::State& state) {
-                                               bench_step(state, scene_name, kind, make, false);
-                                             });
-      b->Unit(benchmark::kMillisecond)->UseRealTime();
-      if (large) {
-        b->Iterations(10);
-      } else {
-        b->MinTime(0.3);
+    const bool two_bodies = std::string(scene_name) == "TrunkAndCup";
+    for (const auto& [variant, make] : variants)
+      for (const bool threads : {false, true}) {
+        if (threads && !two_bodies) continue;
+        const std::string name = prefix + "/" + scene_name + "/" + variant + (threads ? "/threads" : "");
+        auto* b = benchmark::RegisterBenchmark(name.c_str(),
+                                               [scene_name, kind, make = make, threads](benchmark::State& state) {
+                                                 bench_step(state, scene_name, kind, make, threads);
+                                               });
+        b->Unit(benchmark::kMillisecond)->UseRealTime();
+        if (large) {
+          b->Iterations(10);
+        } else {
+          b->MinTime(0.3);
+        }
       }
-    }
   }
 }
 
@@ -300,9 +303,9 @@ void register_cudss_variants() {
   register_variants("Cudss", BackendKind::GpuCudss, variants);
 }
 
-/// gpu-multifrontal with fewer fronts in shared memory (the rest through cuSOLVER and cuBLAS), and with
+/// gpu-multifrontal with fewer fronts in shared memory (the rest through cuSOLVER and cuBLAS), with
 /// narrower or wider diagonal blocks in the forward solves' batched kernel (the rest by cuBLAS trsm): where
-/// the splits between the paths pay.
+/// the splits between the paths pay; and with the least-fill ordering instead of the shortest critical path.
 void register_multifrontal_variants() {
   std::vector<std::pair<std::string, BackendMaker>> variants;
   for (const int rows : {32, 128}) {
@@ -319,6 +322,11 @@ void register_multifrontal_variants() {
       return softinv::gpu::make_multifrontal_backend(options);
     });
   }
+  softinv::gpu::MultifrontalOptions fill;
+  fill.ordering = softinv::gpu::MultifrontalOrdering::LeastFill;
+  variants.emplace_back("ordering:least_fill", [fill](Index /*dofs*/) {
+    return softinv::gpu::make_multifrontal_backend(fill);
+  });
   register_variants("Multifrontal", BackendKind::GpuMultifrontal, variants);
 }
 

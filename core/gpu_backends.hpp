@@ -54,7 +54,19 @@ struct CudssOptions {
 std::unique_ptr<ComplianceBackend> make_cudss_backend(const CudssOptions& options = {});
 
 /// gpu-multifrontal's settings.
+/// How gpu-multifrontal chooses between CHOLMOD's AMD and METIS orderings (it analyses A both ways, once per
+/// pattern).
+enum class MultifrontalOrdering {
+  /// The smaller estimated factorisation time: the critical path of the tree of fronts (the levels run one
+  /// after the other, so a chain of single fronts costs its length in latency however few its flops) plus
+  /// the flops at the device's rate. A slender body's AMD ordering is such a chain: the shared trunk's has
+  /// 15 levels, 11 of them one front each, against METIS's 6, for 10 % fewer flops.
+  ShortestCriticalPath,
+  LeastFill,  ///< the smaller factor (CHOLMOD's own choice, the cpu backend's)
+};
+
 struct MultifrontalOptions {
+  MultifrontalOrdering ordering = MultifrontalOrdering::ShortestCriticalPath;
   /// Fronts of at most this many rows are factorised in shared memory, one block each, a level of them per
   /// launch; larger ones by cuSOLVER potrf and cuBLAS trsm / syrk. 0: as many as one block's shared memory
   /// holds (about 240 on an H100 or H200); fewer send more fronts to the libraries (the tests cover both

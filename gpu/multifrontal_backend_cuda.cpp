@@ -64,6 +64,7 @@ class MultifrontalBackend final : public ComplianceBackend {
     check_option("fused_solve_cols", options.fused_solve_cols, limits.fused_solve_cols);
     small_rows_ = options.small_front_rows > 0 ? options.small_front_rows : limits.small_front_rows;
     fused_cols_ = options.fused_solve_cols;
+    ordering_ = options.ordering;
   }
 
   [[nodiscard]] std::string name() const override { return kName; }
@@ -112,6 +113,7 @@ class MultifrontalBackend final : public ComplianceBackend {
   GpuContext ctx_;
   int small_rows_ = 0;
   int fused_cols_ = 0;
+  MultifrontalOrdering ordering_ = MultifrontalOrdering::ShortestCriticalPath;
   MultifrontalPlan plan_;
   std::vector<Level> levels_;
   int large_count_ = 0;
@@ -188,7 +190,7 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
   factorized_ = false;
   reset_graphs();
   reserved_columns_ = 0;
-  plan_ = make_multifrontal_plan(A);
+  plan_ = make_multifrontal_plan(A, ordering_);
   const cudaStream_t s = ctx_.stream();
   fronts_.upload(plan_.fronts, s);
   row_index_.upload(plan_.row_index, s);

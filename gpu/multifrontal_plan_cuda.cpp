@@ -18,12 +18,13 @@ namespace softinv::gpu {
 
 namespace {
 
-/// CHOLMOD's symbolic factor of A, with the cpu backend's settings; freed with its owner.
+/// CHOLMOD's symbolic factor of A under one ordering (CHOLMOD_AMD or CHOLMOD_METIS), with the cpu backend's
+/// amalgamation settings; freed with its owner.
 class SymbolicFactor {
  public:
-  explicit SymbolicFactor(const SparseMatrix& A) {
+  SymbolicFactor(const SparseMatrix& A, int method) {
     cholmod_start(&common_);
-    cpu::configure_cpu_common(common_, cpu::CholmodOrdering::Best);
+    cpu::configure_cpu_common(common_, method == CHOLMOD_METIS ? cpu::CholmodOrdering::Metis : cpu::CholmodOrdering::Amd);
     cholmod_sparse view{};
     view.nrow = view.ncol = static_cast<std::size_t>(A.rows());
     view.nzmax = static_cast<std::size_t>(A.nonZeros());
@@ -39,14 +40,16 @@ class SymbolicFactor {
     if (L_ == nullptr || common_.status < CHOLMOD_OK || L_->is_super == 0) {
       const int status = common_.status;
       release();
-      throw NumericalError("gpu-multifrontal: CHOLMOD's supernodal analysis failed (status " +
-                           std::to_string(status) + ")");
+      throw NumericalError(std::string("gpu-multifrontal: CHOLMOD's supernodal analysis (") +
+                           (method == CHOLMOD_METIS ? "METIS" : "AMD") + ") failed (status " + std::to_string(status) + ")");
     }
+    lnz_ = common_.lnz;
   }
   ~SymbolicFactor() { release(); }
   SymbolicFactor(const SymbolicFactor&) = delete;
   SymbolicFactor& operator=(const SymbolicFactor&) = delete;
   [[nodiscard]] const cholmod_factor& get() const { return *L_; }
+  [[nodiscard]] double lnz() const { return lnz_; }  ///< entries of L
 
  private:
   void release() {
@@ -55,7 +58,35 @@ class SymbolicFactor {
   }
   cholmod_common common_{};
   cholmod_factor* L_ = nullptr;
+  double lnz_ = 0.0;
 };
+
+/// The supernodal tree's flops, critical path and height (OrderingCost).
+OrderingCost ordering_cost(const cholmod_factor& L) {
+  const auto ns = static_cast<std::int64_t>(L.nsuper);
+  const auto* super = static_cast<const int*>(L.super);
+  const auto* pi = static_cast<const int*>(L.pi);
+  const auto* s = static_cast<const int*>(L.s);
+  std::vector<std::int64_t> col_front(L.n);
+  for (std::int64_t k = 0; k < ns; ++k) std::fill(col_front.begin() + super[k], col_front.begin() + super[k + 1], k);
+  std::vector<double> path(static_cast<std::size_t>(ns), 0.0);
+  std::vector<int> height(static_cast<std::size_t>(ns), 1);
+  OrderingCost cost;
+  for (std::int64_t k = 0; k < ns; ++k) {  // children precede their parent (CHOLMOD's postorder)
+    const int cols = super[k + 1] - super[k];
+    const int rows = pi[k + 1] - pi[k];
+    for (int j = 0; j < cols; ++j) cost.flops += static_cast<double>(rows - j) * (rows - j);
+    const auto kk = static_cast<std::size_t>(k);
+    path[kk] += 2.0 + (cols + 15) / 16;
+    cost.critical_panels = std::max(cost.critical_panels, path[kk]);
+    cost.levels = std::max(cost.levels, height[kk]);
+    if (rows == cols) continue;
+    const auto p = static_cast<std::size_t>(col_front[static_cast<std::size_t>(s[pi[k] + cols])]);
+    path[p] = std::max(path[p], path[kk]);
+    height[p] = std::max(height[p], height[kk] + 1);
+  }
+  return cost;
+}
 
 /// The fronts, their rows, parents and levels, and the sizes of L and of the update pool.
 void build_fronts(const cholmod_factor& L, MultifrontalPlan& plan, std::vector<std::int32_t>& parent) {
@@ -170,14 +201,22 @@ void build_entries(const SparseMatrix& A, MultifrontalPlan& plan) {
 
 }  // namespace
 
-MultifrontalPlan make_multifrontal_plan(const SparseMatrix& A) {
+MultifrontalPlan make_multifrontal_plan(const SparseMatrix& A, MultifrontalOrdering ordering) {
   if (A.rows() != A.cols() || A.rows() == 0 || !A.isCompressed())
     throw InvalidArgument("gpu-multifrontal: expected a non-empty, square, compressed matrix, got " +
                           std::to_string(A.rows()) + " × " + std::to_string(A.cols()));
-  const SymbolicFactor symbolic(A);
-  const cholmod_factor& L = symbolic.get();
+  const SymbolicFactor amd(A, CHOLMOD_AMD);
+  const SymbolicFactor metis(A, CHOLMOD_METIS);
+  const OrderingCost amd_cost = ordering_cost(amd.get());
+  const OrderingCost metis_cost = ordering_cost(metis.get());
+  const bool use_metis = ordering == MultifrontalOrdering::LeastFill
+                             ? metis.lnz() < amd.lnz()
+                             : metis_cost.estimated_us() < amd_cost.estimated_us();
+  const cholmod_factor& L = use_metis ? metis.get() : amd.get();
   MultifrontalPlan plan;
   plan.n = A.rows();
+  plan.metis = use_metis;
+  plan.cost = use_metis ? metis_cost : amd_cost;
   cholmod_permutation(L, "gpu-multifrontal", plan.perm, plan.perm_inv);
   std::vector<std::int32_t> parent;
   build_fronts(L, plan, parent);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "core/mesh_generation.hpp"
 #include "gpu/multifrontal_plan.hpp"
 #include "tests/gpu/gpu_test_support.hpp"
 
@@ -75,10 +76,11 @@ TEST(MultifrontalPlan, TablesPlaceEveryEntryOnceAndNestChildren) {
 
 TEST(MultifrontalPlan, ReferenceFactorSolvesLikeCpuRef) {
   std::uint64_t seed = 31;
-  for (const Body& body : bodies()) {
-    SCOPED_TRACE(body.name);
+  for (const Body& body : bodies())
+    for (const auto ordering : {gpu::MultifrontalOrdering::ShortestCriticalPath, gpu::MultifrontalOrdering::LeastFill}) {
+    SCOPED_TRACE(body.name + (ordering == gpu::MultifrontalOrdering::LeastFill ? ", least fill" : ", shortest path"));
     const Index n = body.A.rows();
-    const gpu::MultifrontalPlan plan = gpu::make_multifrontal_plan(body.A);
+    const gpu::MultifrontalPlan plan = gpu::make_multifrontal_plan(body.A, ordering);
     std::vector<double> L;
     ASSERT_EQ(gpu::reference_factorize(plan, body.A.valuePtr(), L), n);
     const SparseRowMatrix H = random_rows(body.mesh, 40, ++seed, body.fixed);
@@ -102,6 +104,27 @@ TEST(MultifrontalPlan, ReferenceFactorSolvesLikeCpuRef) {
     gpu::reference_forward(plan, L, Z.data(), H.rows());
     EXPECT_LT(relative_error(Z.transpose() * Z, expected.W), kEquivalenceTol);
   }
+}
+
+/// The generated trunk (a slender, tapered body, its base fixed): AMD fills it less than METIS (measured:
+/// 78,750 entries of L against 97,074) but orders it as a chain of single fronts (21 levels against 7), whose
+/// latencies add up on the device; the default ordering takes METIS's tree there, and its cost's height is
+/// the plan's number of levels.
+TEST(MultifrontalPlan, ShortestCriticalPathOrderingShortensASlenderBodysTree) {
+  Body body;
+  body.name = "generated trunk";
+  body.mesh = generate_mesh_scaled(TrunkParams{}, 1.0).mesh;
+  body.fixed = nodes_in_box(body.mesh.V, Vec3(-20, -20, 0), Vec3(20, 20, 20));
+  body.A = rest_system_matrix(body.mesh, RestSystemParams{}, body.fixed);
+  const gpu::MultifrontalPlan fill = gpu::make_multifrontal_plan(body.A, gpu::MultifrontalOrdering::LeastFill);
+  const gpu::MultifrontalPlan fast = gpu::make_multifrontal_plan(body.A);
+  EXPECT_FALSE(fill.metis) << "AMD fills the trunk less";
+  EXPECT_TRUE(fast.metis);
+  EXPECT_EQ(static_cast<std::size_t>(fill.cost.levels), fill.levels.size());
+  EXPECT_EQ(static_cast<std::size_t>(fast.cost.levels), fast.levels.size());
+  EXPECT_LT(2 * fast.levels.size(), fill.levels.size());
+  EXPECT_LT(fast.cost.critical_panels, fill.cost.critical_panels);
+  EXPECT_GT(fast.cost.flops, fill.cost.flops);  // the price of the shorter path
 }
 
 TEST(MultifrontalPlan, ReferenceFactorReportsTheFirstBadPivot) {
