@@ -281,10 +281,10 @@ void register_variants(const std::string& prefix, BackendKind kind,
       for (const bool threads : {false, true}) {
         if (threads && !two_bodies) continue;
         const std::string name = prefix + "/" + scene_name + "/" + variant + (threads ? "/threads" : "");
-        auto* b = benchmark::RegisterBenchmark(name.c_str(),
-                                               [scene_name, kind, make = make, threads](benchmark::State& state) {
-                                                 bench_step(state, scene_name, kind, make, threads);
-                                               });
+        auto* b = benchmark::RegisterBenchmark(
+            name.c_str(), [scene_name, kind, make = make, threads](benchmark::State& state) {
+              bench_step(state, scene_name, kind, make, threads);
+            });
         b->Unit(benchmark::kMillisecond)->UseRealTime();
         if (large) {
           b->Iterations(10);
@@ -305,7 +305,7 @@ void register_cudss_variants() {
 
 /// gpu-multifrontal with fewer fronts in shared memory (the rest through cuSOLVER and cuBLAS), with
 /// narrower or wider diagonal blocks in the forward solves' batched kernel (the rest by cuBLAS trsm): where
-/// the splits between the paths pay; and with the least-fill ordering instead of the shortest critical path.
+/// the splits between the paths pay; and with the shortest-critical-path ordering instead of the least fill.
 void register_multifrontal_variants() {
   std::vector<std::pair<std::string, BackendMaker>> variants;
   for (const int rows : {32, 128}) {
@@ -322,10 +322,10 @@ void register_multifrontal_variants() {
       return softinv::gpu::make_multifrontal_backend(options);
     });
   }
-  softinv::gpu::MultifrontalOptions fill;
-  fill.ordering = softinv::gpu::MultifrontalOrdering::LeastFill;
-  variants.emplace_back("ordering:least_fill", [fill](Index /*dofs*/) {
-    return softinv::gpu::make_multifrontal_backend(fill);
+  softinv::gpu::MultifrontalOptions shortest;
+  shortest.ordering = softinv::gpu::MultifrontalOrdering::ShortestCriticalPath;
+  variants.emplace_back("ordering:shortest_critical_path", [shortest](Index /*dofs*/) {
+    return softinv::gpu::make_multifrontal_backend(shortest);
   });
   register_variants("Multifrontal", BackendKind::GpuMultifrontal, variants);
 }

@@ -60,13 +60,14 @@ enum class MultifrontalOrdering {
   /// The smaller estimated factorisation time: the critical path of the tree of fronts (the levels run one
   /// after the other, so a chain of single fronts costs its length in latency however few its flops) plus
   /// the flops at the device's rate. A slender body's AMD ordering is such a chain: the shared trunk's has
-  /// 15 levels, 11 of them one front each, against METIS's 6, for 10 % fewer flops.
+  /// 15 levels, 11 of them one front each, against METIS's 6, for 10 % fewer flops. Not yet timed on a
+  /// device (2026-12-22: no device time was left), hence not the default.
   ShortestCriticalPath,
-  LeastFill,  ///< the smaller factor (CHOLMOD's own choice, the cpu backend's)
+  LeastFill,  ///< the smaller factor (CHOLMOD's own choice, the cpu backend's): the default
 };
 
 struct MultifrontalOptions {
-  MultifrontalOrdering ordering = MultifrontalOrdering::ShortestCriticalPath;
+  MultifrontalOrdering ordering = MultifrontalOrdering::LeastFill;
   /// Fronts of at most this many rows are factorised in shared memory, one block each, a level of them per
   /// launch; larger ones by cuSOLVER potrf and cuBLAS trsm / syrk. 0: as many as one block's shared memory
   /// holds (about 240 on an H100 or H200); fewer send more fronts to the libraries (the tests cover both

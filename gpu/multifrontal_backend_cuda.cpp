@@ -113,7 +113,7 @@ class MultifrontalBackend final : public ComplianceBackend {
   GpuContext ctx_;
   int small_rows_ = 0;
   int fused_cols_ = 0;
-  MultifrontalOrdering ordering_ = MultifrontalOrdering::ShortestCriticalPath;
+  MultifrontalOrdering ordering_ = MultifrontalOrdering::LeastFill;
   MultifrontalPlan plan_;
   std::vector<Level> levels_;
   int large_count_ = 0;

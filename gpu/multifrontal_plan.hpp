@@ -2,11 +2,11 @@
 /// @file multifrontal_plan.hpp
 /// gpu-multifrontal's symbolic analysis, on the host, once per pattern: CHOLMOD's fill-reducing ordering
 /// and supernodal symbolic factorisation (the cpu backend's relaxed amalgamation; AMD or METIS, whichever
-/// MultifrontalOrdering prefers), turned into the tables the device kernels read: the fronts, where each entry of A
-/// goes, each child's rows in its parent, and the fronts grouped by level (a front's level is one more than
-/// its children's highest: the fronts of one level are independent). Also the plain sequential reference of
-/// the numeric phases on these tables (factor, forward and backward solve), which the device kernels are
-/// tested against through the backend.
+/// MultifrontalOrdering prefers), turned into the tables the device kernels read: the fronts, where each
+/// entry of A goes, each child's rows in its parent, and the fronts grouped by level (a front's level is one
+/// more than its children's highest: the fronts of one level are independent). Also the plain sequential
+/// reference of the numeric phases on these tables (factor, forward and backward solve), which the device
+/// kernels are tested against through the backend.
 
 #include <cstdint>
 #include <vector>
@@ -19,9 +19,10 @@ namespace softinv::gpu {
 
 /// What an ordering's supernodal tree costs gpu-multifrontal's factorisation.
 struct OrderingCost {
-  double flops = 0.0;           ///< Σ over the columns of L of (entries in the column)², the factor's flops
-  double critical_panels = 0.0; ///< the longest leaf-to-root path of fronts, each counted as 2 + its 16-column panels
-  int levels = 0;               ///< the tree's height in fronts
+  double flops = 0.0;  ///< Σ over the columns of L of (entries in the column)², the factor's flops
+  double critical_panels =
+      0.0;         ///< the longest leaf-to-root path of fronts, each counted as 2 + its 16-column panels
+  int levels = 0;  ///< the tree's height in fronts
   /// Estimated time, µs: 10 µs per panel of the critical path (the H100's small-front kernel: a 110 × 60
   /// front, 4 panels, took 61 µs) plus the flops at 2 TFLOP/s (the 60k box: 27 GFLOP in 15 ms).
   [[nodiscard]] double estimated_us() const { return 10.0 * critical_panels + flops / 2.0e6; }
@@ -48,7 +49,7 @@ struct MultifrontalPlan {
 /// @param[in] A         (n × n) symmetric, both triangles stored, compressed; only its pattern is read
 /// @param[in] ordering  which of AMD's and METIS's analyses to keep
 MultifrontalPlan make_multifrontal_plan(const SparseMatrix& A,
-                                        MultifrontalOrdering ordering = MultifrontalOrdering::ShortestCriticalPath);
+                                        MultifrontalOrdering ordering = MultifrontalOrdering::LeastFill);
 
 /// Sequential reference of the device factorisation on the plan's tables: L (factor_size values) of the
 /// A whose values are `values` (A.valuePtr() of the analysed pattern).

@@ -24,7 +24,8 @@ class SymbolicFactor {
  public:
   SymbolicFactor(const SparseMatrix& A, int method) {
     cholmod_start(&common_);
-    cpu::configure_cpu_common(common_, method == CHOLMOD_METIS ? cpu::CholmodOrdering::Metis : cpu::CholmodOrdering::Amd);
+    cpu::configure_cpu_common(
+        common_, method == CHOLMOD_METIS ? cpu::CholmodOrdering::Metis : cpu::CholmodOrdering::Amd);
     cholmod_sparse view{};
     view.nrow = view.ncol = static_cast<std::size_t>(A.rows());
     view.nzmax = static_cast<std::size_t>(A.nonZeros());
@@ -41,7 +42,8 @@ class SymbolicFactor {
       const int status = common_.status;
       release();
       throw NumericalError(std::string("gpu-multifrontal: CHOLMOD's supernodal analysis (") +
-                           (method == CHOLMOD_METIS ? "METIS" : "AMD") + ") failed (status " + std::to_string(status) + ")");
+                           (method == CHOLMOD_METIS ? "METIS" : "AMD") + ") failed (status " +
+                           std::to_string(status) + ")");
     }
     lnz_ = common_.lnz;
   }
@@ -68,7 +70,8 @@ OrderingCost ordering_cost(const cholmod_factor& L) {
   const auto* pi = static_cast<const int*>(L.pi);
   const auto* s = static_cast<const int*>(L.s);
   std::vector<std::int64_t> col_front(L.n);
-  for (std::int64_t k = 0; k < ns; ++k) std::fill(col_front.begin() + super[k], col_front.begin() + super[k + 1], k);
+  for (std::int64_t k = 0; k < ns; ++k)
+    std::fill(col_front.begin() + super[k], col_front.begin() + super[k + 1], k);
   std::vector<double> path(static_cast<std::size_t>(ns), 0.0);
   std::vector<int> height(static_cast<std::size_t>(ns), 1);
   OrderingCost cost;

@@ -140,6 +140,15 @@ TEST(GpuBackends, MultifrontalWideFrontsAreEquivalentToReference) {
   }
 }
 
+/// The shortest-critical-path ordering: METIS's tree where AMD's is a chain (the shared trunk), the same
+/// kernels on another tree.
+TEST(GpuBackends, MultifrontalShortestPathOrderingIsEquivalentToReference) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  gpu::MultifrontalOptions options;
+  options.ordering = gpu::MultifrontalOrdering::ShortestCriticalPath;
+  expect_equivalent_to_reference([options] { return gpu::make_multifrontal_backend(options); });
+}
+
 TEST(GpuBackends, MultifrontalOptionsOutOfRangeAreRefused) {
   if (!gpu::compiled()) GTEST_SKIP() << "built without CUDA: the stub refuses every option set alike";
   gpu::MultifrontalOptions negative;

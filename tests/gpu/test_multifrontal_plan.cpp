@@ -77,47 +77,50 @@ TEST(MultifrontalPlan, TablesPlaceEveryEntryOnceAndNestChildren) {
 TEST(MultifrontalPlan, ReferenceFactorSolvesLikeCpuRef) {
   std::uint64_t seed = 31;
   for (const Body& body : bodies())
-    for (const auto ordering : {gpu::MultifrontalOrdering::ShortestCriticalPath, gpu::MultifrontalOrdering::LeastFill}) {
-    SCOPED_TRACE(body.name + (ordering == gpu::MultifrontalOrdering::LeastFill ? ", least fill" : ", shortest path"));
-    const Index n = body.A.rows();
-    const gpu::MultifrontalPlan plan = gpu::make_multifrontal_plan(body.A, ordering);
-    std::vector<double> L;
-    ASSERT_EQ(gpu::reference_factorize(plan, body.A.valuePtr(), L), n);
-    const SparseRowMatrix H = random_rows(body.mesh, 40, ++seed, body.fixed);
-    auto reference = make_backend(BackendKind::CpuRef);
-    reference->analyze(body.A);
-    const Result expected = run_step(*reference, body.A, H, static_cast<unsigned>(seed));
-    // Free motion: x = Pᵀ L⁻ᵀ L⁻¹ P b, with run_step's right-hand side.
-    const Eigen::VectorXd b = random_vectors(n, H.rows(), static_cast<unsigned>(seed)).first;
-    Eigen::VectorXd y(n);
-    for (Index i = 0; i < n; ++i) y[i] = b[plan.perm[static_cast<std::size_t>(i)]];
-    gpu::reference_forward(plan, L, y.data(), 1);
-    gpu::reference_backward(plan, L, y.data());
-    Eigen::VectorXd x(n);
-    for (Index i = 0; i < n; ++i) x[plan.perm[static_cast<std::size_t>(i)]] = y[i];
-    EXPECT_LT(relative_error(x, expected.free_motion), kEquivalenceTol);
-    // W = Zᵀ Z, Z = L⁻¹ P Hᵀ.
-    Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n, H.rows());
-    for (Index r = 0; r < H.outerSize(); ++r)
-      for (SparseRowMatrix::InnerIterator it(H, r); it; ++it)
-        Z(plan.perm_inv[static_cast<std::size_t>(it.col())], r) = it.value();
-    gpu::reference_forward(plan, L, Z.data(), H.rows());
-    EXPECT_LT(relative_error(Z.transpose() * Z, expected.W), kEquivalenceTol);
-  }
+    for (const auto ordering :
+         {gpu::MultifrontalOrdering::ShortestCriticalPath, gpu::MultifrontalOrdering::LeastFill}) {
+      SCOPED_TRACE(body.name +
+                   (ordering == gpu::MultifrontalOrdering::LeastFill ? ", least fill" : ", shortest path"));
+      const Index n = body.A.rows();
+      const gpu::MultifrontalPlan plan = gpu::make_multifrontal_plan(body.A, ordering);
+      std::vector<double> L;
+      ASSERT_EQ(gpu::reference_factorize(plan, body.A.valuePtr(), L), n);
+      const SparseRowMatrix H = random_rows(body.mesh, 40, ++seed, body.fixed);
+      auto reference = make_backend(BackendKind::CpuRef);
+      reference->analyze(body.A);
+      const Result expected = run_step(*reference, body.A, H, static_cast<unsigned>(seed));
+      // Free motion: x = Pᵀ L⁻ᵀ L⁻¹ P b, with run_step's right-hand side.
+      const Eigen::VectorXd b = random_vectors(n, H.rows(), static_cast<unsigned>(seed)).first;
+      Eigen::VectorXd y(n);
+      for (Index i = 0; i < n; ++i) y[i] = b[plan.perm[static_cast<std::size_t>(i)]];
+      gpu::reference_forward(plan, L, y.data(), 1);
+      gpu::reference_backward(plan, L, y.data());
+      Eigen::VectorXd x(n);
+      for (Index i = 0; i < n; ++i) x[plan.perm[static_cast<std::size_t>(i)]] = y[i];
+      EXPECT_LT(relative_error(x, expected.free_motion), kEquivalenceTol);
+      // W = Zᵀ Z, Z = L⁻¹ P Hᵀ.
+      Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n, H.rows());
+      for (Index r = 0; r < H.outerSize(); ++r)
+        for (SparseRowMatrix::InnerIterator it(H, r); it; ++it)
+          Z(plan.perm_inv[static_cast<std::size_t>(it.col())], r) = it.value();
+      gpu::reference_forward(plan, L, Z.data(), H.rows());
+      EXPECT_LT(relative_error(Z.transpose() * Z, expected.W), kEquivalenceTol);
+    }
 }
 
 /// The generated trunk (a slender, tapered body, its base fixed): AMD fills it less than METIS (measured:
 /// 78,750 entries of L against 97,074) but orders it as a chain of single fronts (21 levels against 7), whose
-/// latencies add up on the device; the default ordering takes METIS's tree there, and its cost's height is
-/// the plan's number of levels.
+/// latencies add up on the device; the shortest-critical-path ordering takes METIS's tree there, and each
+/// cost's height is its plan's number of levels.
 TEST(MultifrontalPlan, ShortestCriticalPathOrderingShortensASlenderBodysTree) {
   Body body;
   body.name = "generated trunk";
   body.mesh = generate_mesh_scaled(TrunkParams{}, 1.0).mesh;
   body.fixed = nodes_in_box(body.mesh.V, Vec3(-20, -20, 0), Vec3(20, 20, 20));
   body.A = rest_system_matrix(body.mesh, RestSystemParams{}, body.fixed);
-  const gpu::MultifrontalPlan fill = gpu::make_multifrontal_plan(body.A, gpu::MultifrontalOrdering::LeastFill);
-  const gpu::MultifrontalPlan fast = gpu::make_multifrontal_plan(body.A);
+  const gpu::MultifrontalPlan fill = gpu::make_multifrontal_plan(body.A);  // LeastFill, the default
+  const gpu::MultifrontalPlan fast =
+      gpu::make_multifrontal_plan(body.A, gpu::MultifrontalOrdering::ShortestCriticalPath);
   EXPECT_FALSE(fill.metis) << "AMD fills the trunk less";
   EXPECT_TRUE(fast.metis);
   EXPECT_EQ(static_cast<std::size_t>(fill.cost.levels), fill.levels.size());
