@@ -8,7 +8,10 @@
 ///
 /// Time per iteration (manual time) = factorisation + W; counters factor_ms, W_ms, correct_ms per phase.
 /// `cpu-cholmod-numeric` is the cpu backend with CHOLMOD's own numeric factorisation
-/// (CholmodNumeric::Cholmod) instead of its multifrontal one: the two side by side in one run.
+/// (CholmodNumeric::Cholmod) instead of its multifrontal one: the two side by side in one run. `cpu-metis`
+/// and `cpu-amd` fix its ordering (the cpu backend keeps the one of smaller fill). Measured 2026-12-22 on
+/// the 2-core AMD EPYC, medians of 5-7: the shared trunk alone 0.95 ms with METIS against 1.24 (AMD's chain
+/// of fronts leaves the second thread idle); the trunk and cup side by side 7.00-8.47 against 6.66-7.70 ms.
 /// Run: bench_compliance --benchmark_format=json [--benchmark_filter=...]
 
 #include <benchmark/benchmark.h>
@@ -131,6 +134,13 @@ std::vector<Variant> variants() {
                  options.numeric = cpu::CholmodNumeric::Cholmod;
                  return cpu::make_cholmod_backend(options);
                }});
+  for (const auto ordering : {cpu::CholmodOrdering::Metis, cpu::CholmodOrdering::Amd}) {
+    v.push_back({ordering == cpu::CholmodOrdering::Metis ? "cpu-metis" : "cpu-amd", [ordering](Index) {
+                   cpu::CholmodOptions options;
+                   options.ordering = ordering;
+                   return cpu::make_cholmod_backend(options);
+                 }});
+  }
   for (BackendKind kind : {BackendKind::GpuSparse, BackendKind::GpuDense})
     v.push_back({std::string(backend_kind_name(kind)), [kind](Index n) { return make_backend(kind, n); }});
   return v;
