@@ -54,12 +54,25 @@ inline Bounds force_bounds(const ActuatorLimits& limits) { return {limits.force_
 
 /// The displacement bounds of this step: [max(δ_min, δ_prev − Δ), min(δ_max, δ_prev + Δ)], where δ_prev is
 /// the actuator's displacement at the end of the previous step (its value() at the step's start positions).
-/// The interval is empty when δ_prev lies farther than Δ outside [δ_min, δ_max] (a contact pushed the
-/// actuator past its course): the caller decides, e.g. drops the displacement constraint for the step as
-/// the paper does (Sec. III-C).
+/// That interval is empty when δ_prev lies farther than Δ outside [δ_min, δ_max]: a contact pushed the
+/// actuator past its course, or a step solved without the actuation's limits (a fallback that held its
+/// force) let it drift there. The paper then removes the course limit for a while (Sec. III-C); here it is
+/// relaxed to where the actuator is, so that it may not go farther out and comes back toward its course by
+/// at most Δ a step: [δ_prev, δ_prev + Δ] below δ_min, [δ_prev − Δ, δ_prev] above δ_max (course_recovery()
+/// tells the two cases). Without that, every later step's QPCC is infeasible (measured on a held wrap grasp:
+/// 127 of 215 steps).
 inline Bounds displacement_bounds(const ActuatorLimits& limits, double previous_displacement) {
-  return {std::fmax(limits.displacement_min, previous_displacement - limits.max_displacement_change),
-          std::fmin(limits.displacement_max, previous_displacement + limits.max_displacement_change)};
+  const double d = limits.max_displacement_change;
+  if (previous_displacement + d < limits.displacement_min) return {previous_displacement, previous_displacement + d};
+  if (previous_displacement - d > limits.displacement_max) return {previous_displacement - d, previous_displacement};
+  return {std::fmax(limits.displacement_min, previous_displacement - d),
+          std::fmin(limits.displacement_max, previous_displacement + d)};
+}
+
+/// Whether displacement_bounds() relaxes the course limit this step (δ_prev farther than Δ outside it).
+inline bool course_recovery(const ActuatorLimits& limits, double previous_displacement) {
+  const double d = limits.max_displacement_change;
+  return previous_displacement + d < limits.displacement_min || previous_displacement - d > limits.displacement_max;
 }
 
 }  // namespace softinv

@@ -266,7 +266,7 @@ void Simulation::compliance_phase(StepRecord& r) {
   r.ms.compliance = ms_since(t0);
 }
 
-void Simulation::fill_problem() {
+void Simulation::fill_problem(StepRecord& r) {
   problem_.W = W_;
   problem_.delta_free = rows_.delta();
   problem_.n_effector_rows = n_effector_rows_;
@@ -277,6 +277,7 @@ void Simulation::fill_problem() {
   for (std::size_t i = 0; i < scene_.actuators.size(); ++i) {
     const ActuatorLimits L = limits_of(scene_.actuators[i]);
     const Bounds d = displacement_bounds(L, previous_values_[i]);
+    if (course_recovery(L, previous_values_[i])) ++r.course_recoveries;
     problem_.actuators.push_back(
         {finite_or_none(L.force_min), finite_or_none(L.force_max), finite_or_none(d.lower), finite_or_none(d.upper)});
   }
@@ -288,7 +289,7 @@ void Simulation::fill_problem() {
 
 void Simulation::qpcc_phase(StepRecord& r) {
   const auto t0 = Clock::now();
-  fill_problem();
+  fill_problem(r);
   if (step_ == dump_step_) {
     std::optional<qpcc::WarmStart> warm;  // the replay starts where this step's solve started
     if (settings_.warm_start && workspace_.has_previous && workspace_.previous_lambda.size() == problem_.n_variables()) {

@@ -66,6 +66,9 @@ struct StepRecord {
   std::vector<Vec3> effector_targets;    ///< the targets of the step, mm
   double normal_force_sum = 0.0;         ///< Σ λn, mN
   std::vector<qpcc::ReleaseEvent> releases;
+  /// Actuators whose course limit was relaxed this step (outside it by more than a step's change:
+  /// displacement_bounds()), the paper's notice to the user (Sec. III-C)
+  Index course_recoveries = 0;
 };
 
 /// Creates the compliance backend of a body of `num_dofs` DoFs.
@@ -99,7 +102,7 @@ class Simulation {
   void qpcc_phase(StepRecord& r);
   void correction_phase(StepRecord& r);
   void record_phase(StepRecord& r);
-  void fill_problem();
+  void fill_problem(StepRecord& r);
   void fall_back(StepRecord& r);
   bool solve_without_min_normal_force(StepRecord& r);
   [[nodiscard]] Eigen::VectorXd held_actuation() const;

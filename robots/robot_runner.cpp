@@ -103,6 +103,7 @@ struct RunStats {
   int steps = 0;
   std::map<std::string, int> status_counts;
   std::map<std::string, int> correction_counts;  ///< where each step's λ came from (CorrectionSource)
+  Index course_recoveries = 0;                   ///< actuator-steps with a relaxed course limit
 
   void add(const StepRecord& r) {
     ++steps;
@@ -120,6 +121,7 @@ struct RunStats {
     error_max = std::max(error_max, err);
     ++status_counts[qpcc::to_string(r.status)];
     ++correction_counts[to_string(r.correction)];
+    course_recoveries += r.course_recoveries;
   }
 };
 
@@ -152,6 +154,7 @@ nlohmann::json summarize(const Robot& robot, const std::string& backend, const R
   j["tracking_error_max"] = s.error_max;
   j["qpcc_status"] = s.status_counts;
   j["qpcc_correction"] = s.correction_counts;
+  j["course_recoveries"] = s.course_recoveries;
   j["nan_detected"] = false;
   return j;
 }

@@ -53,8 +53,22 @@ TEST(ActuatorLimits, DisplacementBoundsCombineCourseAndStep) {
   Bounds b = displacement_bounds(l, 11.0);
   EXPECT_EQ(b.lower, 9.5);
   EXPECT_EQ(b.upper, 12.0);
-  b = displacement_bounds(l, 14.0);  // pushed beyond its course: empty, the caller decides
-  EXPECT_TRUE(b.empty());
+  EXPECT_FALSE(course_recovery(l, 11.0));
+  EXPECT_FALSE(course_recovery(l, 13.5));  // outside its course by less than a step: back onto it
+  b = displacement_bounds(l, 13.5);
+  EXPECT_EQ(b.lower, 12.0);
+  EXPECT_EQ(b.upper, 12.0);
+  // Pushed beyond its course by more than a step: no farther out, back by at most a step.
+  EXPECT_TRUE(course_recovery(l, 14.0));
+  b = displacement_bounds(l, 14.0);
+  EXPECT_EQ(b.lower, 12.5);
+  EXPECT_EQ(b.upper, 14.0);
+  l.displacement_min = 5.0;
+  EXPECT_TRUE(course_recovery(l, 2.0));
+  b = displacement_bounds(l, 2.0);
+  EXPECT_EQ(b.lower, 2.0);
+  EXPECT_EQ(b.upper, 3.5);
+  EXPECT_FALSE(course_recovery(ActuatorLimits{}, 3.0));
   b = displacement_bounds(ActuatorLimits{}, 3.0);
   EXPECT_TRUE(std::isinf(b.lower) && std::isinf(b.upper) && !b.empty());
   l.force_max = -1.0;
