@@ -59,8 +59,9 @@ inline Bounds force_bounds(const ActuatorLimits& limits) { return {limits.force_
 /// force) let it drift there. The paper then removes the course limit for a while (Sec. III-C); here it is
 /// relaxed to where the actuator is, so that it may not go farther out and comes back toward its course by
 /// at most Δ a step: [δ_prev, δ_prev + Δ] below δ_min, [δ_prev − Δ, δ_prev] above δ_max (course_recovery()
-/// tells the two cases). Without that, every later step's QPCC is infeasible (measured on a held wrap grasp:
-/// 127 of 215 steps).
+/// tells the two cases). An empty interval is left to the QPCC solver's release of the bound (the actuator
+/// keeps its force, so it can drift farther out); on a held wrap grasp with contacts (robots/experiments)
+/// that left 127 of 215 steps infeasible, the convex relaxation included.
 inline Bounds displacement_bounds(const ActuatorLimits& limits, double previous_displacement) {
   const double d = limits.max_displacement_change;
   if (previous_displacement + d < limits.displacement_min) return {previous_displacement, previous_displacement + d};

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <memory>
 
+#include "core/cable_actuator.hpp"
 #include "core/compliance_backend.hpp"
 #include "robots/robot_catalog.hpp"
 #include "solvers/pivoting.hpp"
@@ -141,6 +142,39 @@ TEST(QpccFallback, UnreachableMinimumNormalForceStillLeavesTheContactsSolved) {
       EXPECT_GT(r.normal_force_sum, kCarried) << "step " << k;
     }
     EXPECT_LT(r.normal_force_sum, 1.0e6) << "step " << k;
+  }
+}
+
+// An actuator outside its displacement course by more than its change per step (here the trunk's first
+// cable at rest, 0 mm, under a course starting at 5 mm, 1 mm a step): the step's bounds
+// [max(δ_min, δ_prev − Δ), min(δ_max, δ_prev + Δ)] = [5, 1] would be empty. Without contacts the QPCC
+// solver then releases the bound for the step (the cable keeps its force, Result::releases); with contacts
+// the held wrap grasp of robots/experiments showed every later QPCC infeasible, relaxation included. The
+// course limit is relaxed instead: the cable may not lengthen beyond where it is and comes back by at most
+// Δ a step, so the QPCC solves with no release.
+TEST(QpccFallback, AnActuatorOutsideItsCourseIsLetBackInsteadOfMakingTheQpccInfeasible) {
+  const auto robot = make_robot(RobotKind::Trunk, {});
+  Scene& s = robot->scene();
+  auto& cable = std::get<CableActuator>(s.actuators.front());
+  ActuatorLimits limits = cable.limits();
+  limits.displacement_min = 5.0;
+  limits.max_displacement_change = 1.0;
+  cable.set_limits(limits);
+  const qpcc::PivotingSolver solver;
+  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
+  double previous = 0.0;
+  for (int k = 1; k <= 3; ++k) {
+    robot->update_targets(k, k * s.dt);
+    const StepRecord r = sim.step();
+    EXPECT_EQ(r.course_recoveries, 1) << "step " << k;
+    EXPECT_EQ(r.status, qpcc::Status::solved) << "step " << k;
+    EXPECT_EQ(r.correction, CorrectionSource::qpcc) << "step " << k;
+    EXPECT_TRUE(r.releases.empty()) << "step " << k;  // (the solver's release of a bound: the empty interval's fate)
+    // δ within [δ_prev, δ_prev + Δ] up to the linearisation's error over one step (measured below 0.05 mm).
+    const double delta = r.actuator_values[0];
+    EXPECT_GE(delta, previous - 0.05) << "step " << k;
+    EXPECT_LE(delta, previous + 1.0 + 0.05) << "step " << k;
+    previous = delta;
   }
 }
 
