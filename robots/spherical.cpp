@@ -66,6 +66,30 @@ Index extreme_node(const TetMesh& mesh, const std::vector<Index>& nodes, const V
   return best;
 }
 
+/// The bottom face's farthest node from the vertical axis through its centroid: a vertex of the face (the
+/// direction from it through the centroid is perpendicular to the opposite edge).
+Index far_bottom_vertex(const TetMesh& mesh, const std::vector<Index>& outer_nodes, double z_min) {
+  Index far_vertex = extreme_node(mesh, outer_nodes, -Vec3::UnitZ(), Vec3::UnitX());
+  for (const Index i : outer_nodes) {
+    if (mesh.V(i, 2) < z_min + kFlatTolerance &&
+        mesh.V.row(i).head<2>().norm() > mesh.V.row(far_vertex).head<2>().norm())
+      far_vertex = i;
+  }
+  return far_vertex;
+}
+
+/// The body's settings: corotational, uniform mass, the scenario's Rayleigh damping, gravity along −z.
+BodySettings spherical_body_settings(const SphericalScenario& scenario) {
+  BodySettings settings;
+  settings.model = ElasticModel::Corotational;
+  settings.mass_model = MassModel::Uniform;
+  settings.total_mass = scenario.total_mass;
+  settings.rayleigh_mass = scenario.rayleigh_mass;
+  settings.rayleigh_stiffness = scenario.rayleigh_stiffness;
+  settings.gravity = Vec3(0.0, 0.0, -kStandardGravity);
+  return settings;
+}
+
 }  // namespace
 
 double SphericalScenario::progress_at(int step) const {
@@ -107,26 +131,13 @@ SphericalRobot::SphericalRobot(const RobotOptions& options, const SphericalScena
   TetMesh mesh = generate_mesh_scaled(params, options.size).mesh;
   const std::vector<Index> outer_nodes = rest_on_a_face(mesh, params);
   const double z_min = mesh.V.col(2).minCoeff();
-  // The bottom face's centroid is under the origin; its farthest node is a vertex, and the direction from
-  // that vertex through the centroid is perpendicular to the opposite edge.
-  Index far_vertex = extreme_node(mesh, outer_nodes, -Vec3::UnitZ(), Vec3::UnitX());
-  for (const Index i : outer_nodes) {
-    if (mesh.V(i, 2) < z_min + kFlatTolerance &&
-        mesh.V.row(i).head<2>().norm() > mesh.V.row(far_vertex).head<2>().norm())
-      far_vertex = i;
-  }
+  // The bottom face's centroid is under the origin: the robot rolls from its farthest vertex through it.
+  const Index far_vertex = far_bottom_vertex(mesh, outer_nodes, z_min);
   direction_ = Vec3(-mesh.V(far_vertex, 0), -mesh.V(far_vertex, 1), 0.0).normalized();
   // The vertex lies at the face's circumradius, twice its inradius: the next face's centroid is that far.
   goal_distance_ = scenario.goal_distance > 0.0 ? scenario.goal_distance : mesh.V.row(far_vertex).head<2>().norm();
 
-  BodySettings settings;
-  settings.model = ElasticModel::Corotational;
-  settings.mass_model = MassModel::Uniform;
-  settings.total_mass = scenario.total_mass;
-  settings.rayleigh_mass = scenario.rayleigh_mass;
-  settings.rayleigh_stiffness = scenario.rayleigh_stiffness;
-  settings.gravity = Vec3(0.0, 0.0, -kStandardGravity);
-  auto body = std::make_unique<DeformableBody>(mesh, scenario.young, scenario.poisson, settings);
+  auto body = std::make_unique<DeformableBody>(mesh, scenario.young, scenario.poisson, spherical_body_settings(scenario));
   rest_barycentre_ = mean_position(body->x);
   rolling_radius_ = rest_barycentre_.z() - z_min;
 

@@ -125,24 +125,48 @@ void TrunkCupRobot::place_cup(TetMesh& cup, const TetMesh& trunk) const {
   cup.V.rowwise() += shift.transpose();
 }
 
-TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario& scenario) : scenario_(scenario) {
-  const TetMesh trunk = trunk_mesh(options);
+void TrunkCupRobot::select_cup_nodes(const TetMesh& cup) {
   const CupParams params;
-  TetMesh cup = generate_mesh_scaled(params, options.size).mesh;
-  // Bottom and rim node sets (for the axis), and the controlled points, in the cup's own frame.
   for (Index i = 0; i < cup.num_nodes(); ++i) {
     if (cup.V(i, 2) <= params.bottom) cup_bottom_.push_back(i);
     if (cup.V(i, 2) >= params.height - 1e-6 * params.height) cup_rim_.push_back(i);
   }
   if (cup_bottom_.empty() || cup_rim_.empty()) throw MeshError("trunk-cup: the cup has no bottom or rim node");
-  std::vector<Index> controlled{nearest_node(cup.V, Vec3::Zero())};
+  controlled_ = {nearest_node(cup.V, Vec3::Zero())};
   for (int k = 0; k < 3; ++k) {
     const double a = 2.0 * std::numbers::pi * k / 3.0;
-    controlled.push_back(nearest_node(
+    controlled_.push_back(nearest_node(
         cup.V, Vec3(params.outer_radius * std::cos(a), params.outer_radius * std::sin(a), params.height)));
   }
+}
+
+void TrunkCupRobot::add_contacts(const TetMesh& trunk, const TetMesh& cup, double spacing) {
+  // The cup's surface nodes against the trunk's triangles; optionally (trunk_nodes_against_cup) also the
+  // trunk's distal surface nodes (those that can reach the cup) against the cup's triangles: measured 60
+  // contacts at alarm 1 mm both ways against 37 one way, the paper's mean being 27. On a refined mesh both
+  // node sets are sampled at the paper's contact resolution (contact_spacing): the refined cup's every
+  // surface node made 1115 contact variables at size 16, whose QPCC hit its 3 s budget (paper/README.md,
+  // Scaling).
+  scene_.mesh_contacts.push_back({1, subsample_nodes(cup.V, surface_nodes(cup.surface), spacing), 0});
+  if (scenario_.trunk_nodes_against_cup) {
+    std::vector<Index> trunk_nodes;
+    const double z_open = cup.V.col(2).minCoeff() - scenario_.alarm_distance;
+    for (const Index i : surface_nodes(trunk.surface)) {
+      if (trunk.V(i, 2) >= z_open) trunk_nodes.push_back(i);
+    }
+    scene_.mesh_contacts.push_back({0, subsample_nodes(trunk.V, trunk_nodes, spacing), 1});
+  }
+  scene_.proximity = {scenario_.alarm_distance, scenario_.contact_distance};
+  // StepStart, as SOFA: pairs within the alarm distance at the step's start, not those the free fall (h² g ≈ 1 mm a step)
+  // brings together, so that a small alarm distance keeps the resting contacts without adding new ones.
+  if (scenario_.detect_at_step_start) scene_.contact_detection = ContactDetection::StepStart;
+}
+
+TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario& scenario) : scenario_(scenario) {
+  const TetMesh trunk = trunk_mesh(options);
+  TetMesh cup = generate_mesh_scaled(CupParams{}, options.size).mesh;
+  select_cup_nodes(cup);  // in the cup's own frame
   place_cup(cup, trunk);
-  controlled_ = controlled;
 
   auto trunk_body = std::make_unique<DeformableBody>(trunk, trunk_young, trunk_poisson, trunk_body_settings());
   trunk_body->fix_nodes(trunk_base_nodes(trunk));
@@ -154,32 +178,13 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
   rest_barycentre_ = cup.V.colwise().mean().transpose();
   rest_axis_ = (mean_of(cup_body->x, cup_bottom_) - mean_of(cup_body->x, cup_rim_)).normalized();
   pivot_ = Vec3(0.0, 0.0, rest_barycentre_.z());
-  for (const Index i : controlled) {
+  for (const Index i : controlled_) {
     PositionEffector e = PositionEffector::at_node(1, i);
     rest_targets_.push_back(cup.V.row(i).transpose());
     e.set_target(rest_targets_.back());
     scene_.effectors.push_back(std::move(e));
   }
-  // The cup's surface nodes against the trunk's triangles; optionally (trunk_nodes_against_cup) also the
-  // trunk's distal surface nodes (those that can reach the cup) against the cup's triangles: measured 60
-  // contacts at alarm 1 mm both ways against 37 one way, the paper's mean being 27. On a refined mesh both
-  // node sets are sampled at the paper's contact resolution (contact_spacing): the refined cup's every
-  // surface node made 1115 contact variables at size 16, whose QPCC hit its 3 s budget (paper/README.md,
-  // Scaling).
-  const double spacing = contact_spacing(options);
-  scene_.mesh_contacts.push_back({1, subsample_nodes(cup.V, surface_nodes(cup.surface), spacing), 0});
-  if (scenario.trunk_nodes_against_cup) {
-    std::vector<Index> trunk_nodes;
-    const double z_open = cup.V.col(2).minCoeff() - scenario.alarm_distance;
-    for (const Index i : surface_nodes(trunk.surface)) {
-      if (trunk.V(i, 2) >= z_open) trunk_nodes.push_back(i);
-    }
-    scene_.mesh_contacts.push_back({0, subsample_nodes(trunk.V, trunk_nodes, spacing), 1});
-  }
-  scene_.proximity = {scenario.alarm_distance, scenario.contact_distance};
-  // StepStart, as SOFA: pairs within the alarm distance at the step's start, not those the free fall (h² g ≈ 1 mm a step)
-  // brings together, so that a small alarm distance keeps the resting contacts without adding new ones.
-  if (scenario.detect_at_step_start) scene_.contact_detection = ContactDetection::StepStart;
+  add_contacts(trunk, cup, contact_spacing(options));
   scene_.deformables.push_back(std::move(trunk_body));
   scene_.deformables.push_back(std::move(cup_body));
   scene_.control.energy_weight = scenario.energy_weight;

@@ -128,6 +128,12 @@ class TrunkCupRobot final : public Robot {
   /// Rotation by `pitch` (rad) about the x-parallel axis through pivot_.
   [[nodiscard]] Vec3 rotated(const Vec3& p, double pitch) const;
   void place_cup(TetMesh& cup, const TetMesh& trunk) const;
+  /// Fills cup_bottom_, cup_rim_ and controlled_ (the nodes nearest the bottom's outer centre and three rim
+  /// points) from the cup in its own frame. Throws MeshError when it has no bottom or rim node.
+  void select_cup_nodes(const TetMesh& cup);
+  /// The contact candidates (the cup's surface nodes against the trunk's triangles, and optionally the
+  /// reverse), sampled at `spacing` mm (0: every node), and the proximity settings.
+  void add_contacts(const TetMesh& trunk, const TetMesh& cup, double spacing);
   /// Re-anchors the rest targets, barycentre, axis and pivot to the cup's current (held) pose.
   void anchor_targets();
 
