@@ -64,8 +64,10 @@ inline Bounds force_bounds(const ActuatorLimits& limits) { return {limits.force_
 /// that left 127 of 215 steps infeasible, the convex relaxation included.
 inline Bounds displacement_bounds(const ActuatorLimits& limits, double previous_displacement) {
   const double d = limits.max_displacement_change;
-  if (previous_displacement + d < limits.displacement_min) return {previous_displacement, previous_displacement + d};
-  if (previous_displacement - d > limits.displacement_max) return {previous_displacement - d, previous_displacement};
+  if (previous_displacement + d < limits.displacement_min)
+    return {previous_displacement, previous_displacement + d};
+  if (previous_displacement - d > limits.displacement_max)
+    return {previous_displacement - d, previous_displacement};
   return {std::fmax(limits.displacement_min, previous_displacement - d),
           std::fmin(limits.displacement_max, previous_displacement + d)};
 }
@@ -73,7 +75,8 @@ inline Bounds displacement_bounds(const ActuatorLimits& limits, double previous_
 /// Whether displacement_bounds() relaxes the course limit this step (δ_prev farther than Δ outside it).
 inline bool course_recovery(const ActuatorLimits& limits, double previous_displacement) {
   const double d = limits.max_displacement_change;
-  return previous_displacement + d < limits.displacement_min || previous_displacement - d > limits.displacement_max;
+  return previous_displacement + d < limits.displacement_min ||
+         previous_displacement - d > limits.displacement_max;
 }
 
 }  // namespace softinv

@@ -137,7 +137,8 @@ SphericalRobot::SphericalRobot(const RobotOptions& options, const SphericalScena
   // The vertex lies at the face's circumradius, twice its inradius: the next face's centroid is that far.
   goal_distance_ = scenario.goal_distance > 0.0 ? scenario.goal_distance : mesh.V.row(far_vertex).head<2>().norm();
 
-  auto body = std::make_unique<DeformableBody>(mesh, scenario.young, scenario.poisson, spherical_body_settings(scenario));
+  auto body = std::make_unique<DeformableBody>(mesh, scenario.young, scenario.poisson,
+                                               spherical_body_settings(scenario));
   rest_barycentre_ = mean_position(body->x);
   rolling_radius_ = rest_barycentre_.z() - z_min;
 

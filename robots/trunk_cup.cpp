@@ -157,12 +157,14 @@ void TrunkCupRobot::add_contacts(const TetMesh& trunk, const TetMesh& cup, doubl
     scene_.mesh_contacts.push_back({0, subsample_nodes(trunk.V, trunk_nodes, spacing), 1});
   }
   scene_.proximity = {scenario_.alarm_distance, scenario_.contact_distance};
-  // StepStart, as SOFA: pairs within the alarm distance at the step's start, not those the free fall (h² g ≈ 1 mm a step)
-  // brings together, so that a small alarm distance keeps the resting contacts without adding new ones.
+  // StepStart, as SOFA: pairs within the alarm distance at the step's start, not those the free fall (h² g ≈
+  // 1 mm a step) brings together, so that a small alarm distance keeps the resting contacts without adding
+  // new ones.
   if (scenario_.detect_at_step_start) scene_.contact_detection = ContactDetection::StepStart;
 }
 
-TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario& scenario) : scenario_(scenario) {
+TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario& scenario)
+    : scenario_(scenario) {
   const TetMesh trunk = trunk_mesh(options);
   TetMesh cup = generate_mesh_scaled(CupParams{}, options.size).mesh;
   select_cup_nodes(cup);  // in the cup's own frame

@@ -161,7 +161,8 @@ TEST(QpccFallback, AnActuatorOutsideItsCourseIsLetBackInsteadOfMakingTheQpccInfe
   limits.max_displacement_change = 1.0;
   cable.set_limits(limits);
   const qpcc::PivotingSolver solver;
-  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
+  Simulation sim(
+      s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
   double previous = 0.0;
   for (int k = 1; k <= 3; ++k) {
     robot->update_targets(k, k * s.dt);
@@ -169,7 +170,8 @@ TEST(QpccFallback, AnActuatorOutsideItsCourseIsLetBackInsteadOfMakingTheQpccInfe
     EXPECT_EQ(r.course_recoveries, 1) << "step " << k;
     EXPECT_EQ(r.status, qpcc::Status::solved) << "step " << k;
     EXPECT_EQ(r.correction, CorrectionSource::qpcc) << "step " << k;
-    EXPECT_TRUE(r.releases.empty()) << "step " << k;  // (the solver's release of a bound: the empty interval's fate)
+    EXPECT_TRUE(r.releases.empty()) << "step "
+                                    << k;  // (the solver's release of a bound: the empty interval's fate)
     // δ within [δ_prev, δ_prev + Δ] up to the linearisation's error over one step (measured below 0.05 mm).
     const double delta = r.actuator_values[0];
     EXPECT_GE(delta, previous - 0.05) << "step " << k;
