@@ -19,6 +19,15 @@ namespace {
 constexpr double kTaskFlops = 2e5;
 /// Outside a parallel region, factors of at least this many flops open a team (about 1 ms of one core).
 constexpr double kTeamFlops = 5e6;
+/// The update matrices are kept from one factorisation to the next when they take at most this much
+/// memory in all (they are the same sizes every step), so that a step allocates none. Freed after their
+/// parent's assembly, as for larger factors, each step allocates them again. Where the allocator then
+/// returns their pages to the system, each step faults them in again. In `softinv compliance` on the cup
+/// (6.4 MB of update matrices; 2-core AMD EPYC, 101 factorisations, `perf stat`) that was 695 page faults
+/// a factorisation, and it took 4.47 ms against 3.17 ms with none. In `softinv run trunk-cup` and
+/// bench_compliance, glibc kept the pages, and both took the same time. A 60k-DoF box's update matrices
+/// would take 561 MB, twice its L: freed there.
+constexpr double kKeptUpdateBytes = 256e6;
 
 /// Flops of one front: potrf of its `cols` columns, trsm and syrk of its `below` further rows.
 double front_flops(double cols, double below) {
@@ -69,6 +78,9 @@ void MultifrontalFactor::analyze(const cholmod_factor& L, const int* col_start, 
   build_maps(L, col_start, row_index);
   entry_source_.assign(source, source + col_start[n_]);
   updates_.assign(static_cast<std::size_t>(ns), {});
+  double update_bytes = 0.0;
+  for (const Front& f : fronts_) update_bytes += 8.0 * static_cast<double>(f.rows - f.cols) * (f.rows - f.cols);
+  keep_updates_ = update_bytes <= kKeptUpdateBytes;
 }
 
 void MultifrontalFactor::build_tree() {
@@ -232,7 +244,7 @@ void MultifrontalFactor::factor_front(int s) {
        ++k) {
     const int c = children_[static_cast<std::size_t>(k)];
     extend_add(c, s, F, U.data());
-    std::vector<double>().swap(updates_[static_cast<std::size_t>(c)]);
+    if (!keep_updates_) std::vector<double>().swap(updates_[static_cast<std::size_t>(c)]);
   }
   if (failed_column_.load(std::memory_order_relaxed) < n_) return;  // A is not positive definite: stop
   const int info = blas::cholesky_lower(f.cols, F, f.rows);
