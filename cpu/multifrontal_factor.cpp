@@ -79,7 +79,8 @@ void MultifrontalFactor::analyze(const cholmod_factor& L, const int* col_start, 
   entry_source_.assign(source, source + col_start[n_]);
   updates_.assign(static_cast<std::size_t>(ns), {});
   double update_bytes = 0.0;
-  for (const Front& f : fronts_) update_bytes += 8.0 * static_cast<double>(f.rows - f.cols) * (f.rows - f.cols);
+  for (const Front& f : fronts_)
+    update_bytes += 8.0 * static_cast<double>(f.rows - f.cols) * (f.rows - f.cols);
   keep_updates_ = update_bytes <= kKeptUpdateBytes;
 }
 

@@ -71,8 +71,9 @@ class MultifrontalFactor {
   std::vector<int> entry_start_;              // entries of tril(P A Pᵀ) of each supernode's columns
   std::vector<Index> entry_offset_;           // offset in its front's block of each entry
   std::vector<int> entry_source_;             // index in A.valuePtr() of each entry
-  std::vector<std::vector<double>> updates_;  // each front's update matrix (kept between steps if keep_updates_)
-  bool keep_updates_ = false;                 // all of them small enough to keep (kKeptUpdateBytes)
+  std::vector<std::vector<double>>
+      updates_;                // each front's update matrix (kept between steps if keep_updates_)
+  bool keep_updates_ = false;  // all of them small enough to keep (kKeptUpdateBytes)
   double total_flops_ = 0.0;
   Index n_ = 0;
 
