@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <string>
 #include <utility>
 
@@ -28,6 +29,55 @@ constexpr double kTeamFlops = 5e6;
 /// bench_compliance, glibc kept the pages, and both took the same time. A 60k-DoF box's update matrices
 /// would take 561 MB, twice its L: freed there.
 constexpr double kKeptUpdateBytes = 256e6;
+
+/// Fronts of at least this many columns factorise their diagonal block by tiles of kTile columns as tasks
+/// (tiled_cholesky_lower), so that the top fronts, where the tree leaves no other work, keep both threads
+/// busy; smaller ones by one potrf.
+constexpr int kTiledCols = 256;
+constexpr int kTile = 96;
+
+/// Cholesky of the lower triangle of A (n × n, lda) in place by tiles of kTile columns, right-looking, each
+/// tile's potrf, trsm, syrk or gemm a task of the current team (dependences on the tiles' first entries),
+/// all done on return. The same operations in the same order per tile whatever the team: the same bits on
+/// one thread as on several.
+/// @return 0, or k > 0 when the leading minor of order k is not positive definite (LAPACK's info)
+int tiled_cholesky_lower(int n, double* A, int lda) {
+  const int nt = (n + kTile - 1) / kTile;
+  const auto tile = [A, lda](int i, int j) {
+    return A + static_cast<Index>(i) * kTile + static_cast<Index>(j) * kTile * lda;
+  };
+  const auto size = [n](int i) { return std::min(kTile, n - i * kTile); };
+  std::atomic<int> info{0};
+#pragma omp taskgroup
+  for (int k = 0; k < nt; ++k) {
+    double* akk = tile(k, k);
+#pragma omp task default(shared) firstprivate(k, akk) depend(inout : akk[0])
+    if (info.load() == 0) {
+      const int i = blas::cholesky_lower(size(k), akk, lda);
+      if (i != 0) info.store(k * kTile + i);
+    }
+    for (int i = k + 1; i < nt; ++i) {
+      double* aik = tile(i, k);
+#pragma omp task default(shared) firstprivate(i, k, akk, aik) depend(in : akk[0]) depend(inout : aik[0])
+      blas::solve_lower_transposed_right(size(i), size(k), akk, lda, aik, lda);
+    }
+    for (int j = k + 1; j < nt; ++j) {
+      const double* ajk = tile(j, k);
+      double* ajj = tile(j, j);
+#pragma omp task default(shared) firstprivate(j, k, ajk, ajj) depend(in : ajk[0]) depend(inout : ajj[0])
+      blas::subtract_lower_gram(size(j), size(k), ajk, lda, ajj, lda);
+      for (int i = j + 1; i < nt; ++i) {
+        const double* aik = tile(i, k);
+        double* aij = tile(i, j);
+        // clang-format off
+#pragma omp task default(shared) firstprivate(i, j, k, aik, ajk, aij) depend(in : aik[0], ajk[0]) depend(inout : aij[0])
+        // clang-format on
+        blas::gemm(false, true, size(i), size(j), size(k), -1.0, aik, lda, ajk, lda, 1.0, aij, lda);
+      }
+    }
+  }
+  return info.load();
+}
 
 /// Flops of one front: potrf of its `cols` columns, trsm and syrk of its `below` further rows.
 double front_flops(double cols, double below) {
@@ -248,7 +298,8 @@ void MultifrontalFactor::factor_front(int s) {
     if (!keep_updates_) std::vector<double>().swap(updates_[static_cast<std::size_t>(c)]);
   }
   if (failed_column_.load(std::memory_order_relaxed) < n_) return;  // A is not positive definite: stop
-  const int info = blas::cholesky_lower(f.cols, F, f.rows);
+  const int info = f.cols >= kTiledCols ? tiled_cholesky_lower(f.cols, F, f.rows)
+                                        : blas::cholesky_lower(f.cols, F, f.rows);
   if (info != 0) {
     if (info < 0)
       throw NumericalError("multifrontal factorize: dpotrf rejected argument " + std::to_string(-info));
