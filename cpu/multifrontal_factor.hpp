@@ -10,7 +10,8 @@
 /// threads wait for the cup's factor while the thread that did the trunk idles. Here that thread takes
 /// subtrees of the cup's. Each front costs three BLAS calls (potrf, trsm, syrk) and one extend-add per
 /// child; a front of 256 columns or more factorises its diagonal block by tiles as tasks instead of one
-/// potrf, so that the top fronts, where the tree leaves no other work, keep every thread busy. CHOLMOD's own numeric factorisation is the reference it is tested against.
+/// potrf, so that the top fronts, where the tree leaves no other work, keep every thread busy. CHOLMOD's own
+/// numeric factorisation is the reference it is tested against.
 /// Internal to cpu/ (the header includes cholmod.h).
 
 #include <atomic>
