@@ -52,6 +52,19 @@ inline void validate_limits(const ActuatorLimits& limits, const std::string& wha
 /// The force bounds [λ_min, λ_max].
 inline Bounds force_bounds(const ActuatorLimits& limits) { return {limits.force_min, limits.force_max}; }
 
+namespace detail {
+/// [max(δ_min, δ_prev − Δ), min(δ_max, δ_prev + Δ)]: the course and the step's change together.
+inline Bounds course_and_step(const ActuatorLimits& limits, double previous_displacement) {
+  return {std::fmax(limits.displacement_min, previous_displacement - limits.max_displacement_change),
+          std::fmin(limits.displacement_max, previous_displacement + limits.max_displacement_change)};
+}
+}  // namespace detail
+
+/// Whether displacement_bounds() relaxes the course limit this step (δ_prev farther than Δ outside it).
+inline bool course_recovery(const ActuatorLimits& limits, double previous_displacement) {
+  return detail::course_and_step(limits, previous_displacement).empty();
+}
+
 /// The displacement bounds of this step: [max(δ_min, δ_prev − Δ), min(δ_max, δ_prev + Δ)], where δ_prev is
 /// the actuator's displacement at the end of the previous step (its value() at the step's start positions).
 /// That interval is empty when δ_prev lies farther than Δ outside [δ_min, δ_max]: a contact pushed the
@@ -63,20 +76,12 @@ inline Bounds force_bounds(const ActuatorLimits& limits) { return {limits.force_
 /// keeps its force, so it can drift farther out); on a held wrap grasp with contacts (robots/experiments)
 /// that left 127 of 215 steps infeasible, the convex relaxation included.
 inline Bounds displacement_bounds(const ActuatorLimits& limits, double previous_displacement) {
+  const Bounds b = detail::course_and_step(limits, previous_displacement);
+  if (!b.empty()) return b;
   const double d = limits.max_displacement_change;
-  if (previous_displacement + d < limits.displacement_min)
-    return {previous_displacement, previous_displacement + d};
-  if (previous_displacement - d > limits.displacement_max)
-    return {previous_displacement - d, previous_displacement};
-  return {std::fmax(limits.displacement_min, previous_displacement - d),
-          std::fmin(limits.displacement_max, previous_displacement + d)};
-}
-
-/// Whether displacement_bounds() relaxes the course limit this step (δ_prev farther than Δ outside it).
-inline bool course_recovery(const ActuatorLimits& limits, double previous_displacement) {
-  const double d = limits.max_displacement_change;
-  return previous_displacement + d < limits.displacement_min ||
-         previous_displacement - d > limits.displacement_max;
+  return previous_displacement < limits.displacement_min
+             ? Bounds{previous_displacement, previous_displacement + d}
+             : Bounds{previous_displacement - d, previous_displacement};
 }
 
 }  // namespace softinv

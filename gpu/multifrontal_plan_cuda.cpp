@@ -18,14 +18,13 @@ namespace softinv::gpu {
 
 namespace {
 
-/// CHOLMOD's symbolic factor of A under one ordering (CHOLMOD_AMD or CHOLMOD_METIS), with the cpu backend's
-/// amalgamation settings; freed with its owner.
+/// CHOLMOD's symbolic factor of A under `ordering` (Best: both AMD and METIS, CHOLMOD keeping the smaller
+/// factor), with the cpu backend's amalgamation settings; freed with its owner.
 class SymbolicFactor {
  public:
-  SymbolicFactor(const SparseMatrix& A, int method) {
+  SymbolicFactor(const SparseMatrix& A, cpu::CholmodOrdering ordering) {
     cholmod_start(&common_);
-    cpu::configure_cpu_common(
-        common_, method == CHOLMOD_METIS ? cpu::CholmodOrdering::Metis : cpu::CholmodOrdering::Amd);
+    cpu::configure_cpu_common(common_, ordering);
     cholmod_sparse view{};
     view.nrow = view.ncol = static_cast<std::size_t>(A.rows());
     view.nzmax = static_cast<std::size_t>(A.nonZeros());
@@ -41,17 +40,14 @@ class SymbolicFactor {
     if (L_ == nullptr || common_.status < CHOLMOD_OK || L_->is_super == 0) {
       const int status = common_.status;
       release();
-      throw NumericalError(std::string("gpu-multifrontal: CHOLMOD's supernodal analysis (") +
-                           (method == CHOLMOD_METIS ? "METIS" : "AMD") + ") failed (status " +
+      throw NumericalError("gpu-multifrontal: CHOLMOD's supernodal analysis failed (status " +
                            std::to_string(status) + ")");
     }
-    lnz_ = common_.lnz;
   }
   ~SymbolicFactor() { release(); }
   SymbolicFactor(const SymbolicFactor&) = delete;
   SymbolicFactor& operator=(const SymbolicFactor&) = delete;
   [[nodiscard]] const cholmod_factor& get() const { return *L_; }
-  [[nodiscard]] double lnz() const { return lnz_; }  ///< entries of L
 
  private:
   void release() {
@@ -60,7 +56,6 @@ class SymbolicFactor {
   }
   cholmod_common common_{};
   cholmod_factor* L_ = nullptr;
-  double lnz_ = 0.0;
 };
 
 /// The supernodal tree's flops, critical path and height (OrderingCost).
@@ -204,28 +199,38 @@ void build_entries(const SparseMatrix& A, MultifrontalPlan& plan) {
 
 }  // namespace
 
-MultifrontalPlan make_multifrontal_plan(const SparseMatrix& A, MultifrontalOrdering ordering) {
-  if (A.rows() != A.cols() || A.rows() == 0 || !A.isCompressed())
-    throw InvalidArgument("gpu-multifrontal: expected a non-empty, square, compressed matrix, got " +
-                          std::to_string(A.rows()) + " × " + std::to_string(A.cols()));
-  const SymbolicFactor amd(A, CHOLMOD_AMD);
-  const SymbolicFactor metis(A, CHOLMOD_METIS);
-  const OrderingCost amd_cost = ordering_cost(amd.get());
-  const OrderingCost metis_cost = ordering_cost(metis.get());
-  const bool use_metis = ordering == MultifrontalOrdering::LeastFill
-                             ? metis.lnz() < amd.lnz()
-                             : metis_cost.estimated_us() < amd_cost.estimated_us();
-  const cholmod_factor& L = use_metis ? metis.get() : amd.get();
+namespace {
+
+/// The plan on the symbolic factor L of A, whose cost is `cost`.
+MultifrontalPlan plan_on(const SparseMatrix& A, const cholmod_factor& L, const OrderingCost& cost) {
   MultifrontalPlan plan;
   plan.n = A.rows();
-  plan.metis = use_metis;
-  plan.cost = use_metis ? metis_cost : amd_cost;
+  plan.metis = L.ordering == CHOLMOD_METIS;
+  plan.cost = cost;
   cholmod_permutation(L, "gpu-multifrontal", plan.perm, plan.perm_inv);
   std::vector<std::int32_t> parent;
   build_fronts(L, plan, parent);
   build_children(plan, parent);
   build_entries(A, plan);
   return plan;
+}
+
+}  // namespace
+
+MultifrontalPlan make_multifrontal_plan(const SparseMatrix& A, MultifrontalOrdering ordering) {
+  if (A.rows() != A.cols() || A.rows() == 0 || !A.isCompressed())
+    throw InvalidArgument("gpu-multifrontal: expected a non-empty, square, compressed matrix, got " +
+                          std::to_string(A.rows()) + " × " + std::to_string(A.cols()));
+  if (ordering == MultifrontalOrdering::LeastFill) {
+    const SymbolicFactor best(A, cpu::CholmodOrdering::Best);
+    return plan_on(A, best.get(), ordering_cost(best.get()));
+  }
+  const SymbolicFactor amd(A, cpu::CholmodOrdering::Amd);
+  const SymbolicFactor metis(A, cpu::CholmodOrdering::Metis);
+  const OrderingCost amd_cost = ordering_cost(amd.get());
+  const OrderingCost metis_cost = ordering_cost(metis.get());
+  return metis_cost.estimated_us() < amd_cost.estimated_us() ? plan_on(A, metis.get(), metis_cost)
+                                                             : plan_on(A, amd.get(), amd_cost);
 }
 
 namespace {
