@@ -10,7 +10,9 @@
 ///     crossover);
 ///   - Box60k: one body of 60,858 DoFs, 100 rows (gpu-dense is left out: 30 GB dense, seconds per step).
 /// Each iteration is one step: factorize + compliance for each body, one body after the other, or (the
-/// `/threads` variants) each body on its own host thread, so that the bodies' streams overlap on the GPU.
+/// `/threads` variants) each body on its own thread of an OpenMP team, as the simulation runs them, so that
+/// the bodies' streams overlap on the GPU (before 2026-12-22's nineteenth session: a std::thread started
+/// per body and iteration, whose start and CUDA set-up the step then paid).
 /// Counters: the backends' own phase timings (ms, device synchronised, summed over bodies), averaged over
 /// the iterations; with threads their sum exceeds the step's wall time.
 /// The first iteration's W of every body is checked against the `cpu` backend's (itself tested against
@@ -29,7 +31,6 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -177,19 +178,18 @@ void bench_step_checked(benchmark::State& state, const std::string& scene_name, 
   bool checked = false;
   for (auto _ : state) {
     if (threads) {
-      std::vector<std::thread> workers;
+      // An OpenMP team, as the simulation's for_each_body (core/simulation.cpp): its threads outlive the
+      // region, so each iteration pays no thread start and no CUDA runtime set-up for a new thread.
+      const int nb = static_cast<int>(backends.size());
       std::vector<std::exception_ptr> errors(backends.size());
-      for (std::size_t b = 0; b < backends.size(); ++b) {
-        workers.emplace_back([&, b] {
-          try {
-            step(b);
-          } catch (...) {
-            errors[b] =
-                std::current_exception();  // rethrown on this thread: a worker's throw would terminate
-          }
-        });
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nb)
+      for (int b = 0; b < nb; ++b) {
+        try {
+          step(static_cast<std::size_t>(b));
+        } catch (...) {
+          errors[static_cast<std::size_t>(b)] = std::current_exception();  // rethrown outside the region
+        }
       }
-      for (auto& w : workers) w.join();
       for (const auto& e : errors)
         if (e) std::rethrow_exception(e);
     } else {
@@ -305,7 +305,9 @@ void register_cudss_variants() {
 
 /// gpu-multifrontal with fewer fronts in shared memory (the rest through cuSOLVER and cuBLAS), with
 /// narrower or wider diagonal blocks in the forward solves' batched kernel (the rest by cuBLAS trsm): where
-/// the splits between the paths pay; and with the shortest-critical-path ordering instead of the least fill.
+/// the splits between the paths pay; with the least-fill ordering instead of the shortest critical path;
+/// with the forward solve's right-hand sides spread over more blocks never (0) or on larger levels; and
+/// with the large fronts factorised by cuSOLVER potrf + cuBLAS trsm (panel_cols:0) or by narrower panels.
 void register_multifrontal_variants() {
   std::vector<std::pair<std::string, BackendMaker>> variants;
   for (const int rows : {32, 128}) {
@@ -322,11 +324,32 @@ void register_multifrontal_variants() {
       return softinv::gpu::make_multifrontal_backend(options);
     });
   }
-  softinv::gpu::MultifrontalOptions shortest;
-  shortest.ordering = softinv::gpu::MultifrontalOrdering::ShortestCriticalPath;
-  variants.emplace_back("ordering:shortest_critical_path", [shortest](Index /*dofs*/) {
-    return softinv::gpu::make_multifrontal_backend(shortest);
+  softinv::gpu::MultifrontalOptions least_fill;
+  least_fill.ordering = softinv::gpu::MultifrontalOrdering::LeastFill;
+  variants.emplace_back("ordering:least_fill", [least_fill](Index /*dofs*/) {
+    return softinv::gpu::make_multifrontal_backend(least_fill);
   });
+  for (const int cols : {0, 16}) {
+    softinv::gpu::MultifrontalOptions options;
+    options.panel_cols = cols;
+    variants.emplace_back("panel_cols:" + std::to_string(cols), [options](Index /*dofs*/) {
+      return softinv::gpu::make_multifrontal_backend(options);
+    });
+  }
+  for (const int cols : {256, 1 << 30}) {
+    softinv::gpu::MultifrontalOptions options;
+    options.panel_max_front_cols = cols;
+    variants.emplace_back("panel_max_front_cols:" + std::to_string(cols), [options](Index /*dofs*/) {
+      return softinv::gpu::make_multifrontal_backend(options);
+    });
+  }
+  for (const int blocks : {0, 264}) {
+    softinv::gpu::MultifrontalOptions options;
+    options.spread_below_blocks = blocks;
+    variants.emplace_back("spread_below_blocks:" + std::to_string(blocks), [options](Index /*dofs*/) {
+      return softinv::gpu::make_multifrontal_backend(options);
+    });
+  }
   register_variants("Multifrontal", BackendKind::GpuMultifrontal, variants);
 }
 

@@ -60,14 +60,15 @@ enum class MultifrontalOrdering {
   /// The smaller estimated factorisation time: the critical path of the tree of fronts (the levels run one
   /// after the other, so a chain of single fronts costs its length in latency however few its flops) plus
   /// the flops at the device's rate. A slender body's AMD ordering is such a chain: the shared trunk's has
-  /// 15 levels, 11 of them one front each, against METIS's 6, for 10 % fewer flops. Not yet timed on a
-  /// device (2026-12-22: no device time was left), hence not the default.
+  /// 15 levels, 11 of them one front each, against METIS's 6, for 10 % fewer flops. The default: on the
+  /// H100 it took the trunk and cup's factor + W from 3.39 to 2.81 ms (bodies one after the other) and
+  /// left the cup, the boxes and the merged system as they were (gpu/NOTES.md).
   ShortestCriticalPath,
-  LeastFill,  ///< the smaller factor (CHOLMOD's own choice, the cpu backend's): the default
+  LeastFill,  ///< the smaller factor (CHOLMOD's own choice, the cpu backend's)
 };
 
 struct MultifrontalOptions {
-  MultifrontalOrdering ordering = MultifrontalOrdering::LeastFill;
+  MultifrontalOrdering ordering = MultifrontalOrdering::ShortestCriticalPath;
   /// Fronts of at most this many rows are factorised in shared memory, one block each, a level of them per
   /// launch; larger ones by cuSOLVER potrf and cuBLAS trsm / syrk. 0: as many as one block's shared memory
   /// holds (about 240 on an H100 or H200); fewer send more fronts to the libraries (the tests cover both
@@ -79,12 +80,27 @@ struct MultifrontalOptions {
   /// the device's limit (its shared memory holds 16 right-hand sides of the block: about 1,800 columns on
   /// an H100 or H200) caps it.
   int fused_solve_cols = 512;
+  /// A launch of the forward solve of W's right-hand sides with fewer blocks than this (a level of one or
+  /// a few fronts: the top of the tree, its critical path) gives each block 8, then 4 right-hand sides
+  /// instead of 16, so that more multiprocessors share the level's latency-bound panel walk. 0: always 16
+  /// (the v7 kernels).
+  int spread_below_blocks = 128;
+  /// The larger fronts' columns (see panel_max_front_cols) are factorised by panels of this many columns:
+  /// kernels of our own for the panel's diagonal block (a warp) and its rows below (a thread each), then a
+  /// cuBLAS gemm for the front's later columns; 0: cuSOLVER potrf and cuBLAS trsm per front (the v7
+  /// path), whose latency grows by about 0.45 µs a column each. 1 .. 32.
+  int panel_cols = 32;
+  /// Only fronts of at most this many columns go by panels; wider ones by cuSOLVER potrf and cuBLAS trsm,
+  /// whose larger internal blocks use the tensor cores better than gemms of 32-column panels: at 60k DoFs,
+  /// every front by panels made the factorisation 18 % slower than 512 (the best of 128, 256, 512 and all
+  /// on every scene of bench_gpu_compliance, H100, 2026-12-22). 0: none by panels.
+  int panel_max_front_cols = 512;
 };
 
 /// A multifrontal sparse Cholesky of our own on the device (CHOLMOD's symbolic analysis on the host, once
 /// per pattern), Z = L⁻¹ P Hᵀ level by level and W = Zᵀ Z by a cuBLAS SYRK; needs no cuDSS. Throws
-/// InvalidArgument for small_front_rows or fused_solve_cols < 0 or above the device's limit ("expected 0..N
-/// on this device, got 500").
+/// InvalidArgument for an option < 0, small_front_rows or fused_solve_cols above the device's limit
+/// ("expected 0..N on this device, got 500"), or panel_cols above 32.
 std::unique_ptr<ComplianceBackend> make_multifrontal_backend(const MultifrontalOptions& options = {});
 
 }  // namespace softinv::gpu

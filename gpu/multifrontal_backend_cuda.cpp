@@ -65,6 +65,10 @@ class MultifrontalBackend final : public ComplianceBackend {
     small_rows_ = options.small_front_rows > 0 ? options.small_front_rows : limits.small_front_rows;
     fused_cols_ = options.fused_solve_cols;
     ordering_ = options.ordering;
+    spread_below_blocks_ = options.spread_below_blocks;
+    check_option("panel_cols", options.panel_cols, kMaxPanelCols);
+    panel_cols_ = options.panel_cols;
+    panel_max_front_cols_ = options.panel_max_front_cols;
   }
 
   [[nodiscard]] std::string name() const override { return kName; }
@@ -80,6 +84,9 @@ class MultifrontalBackend final : public ComplianceBackend {
   void build_levels();
   void record_factor();  // the factorisation's launches, as one graph
   void factor_large_front(std::int32_t s, int info_index, int lane);
+  /// The front's columns by panels of panel_cols_ (factor_front_panel, then a cuBLAS gemm of the later
+  /// columns), on ctx's stream.
+  void factor_front_by_panels(const MultifrontalFront& f, double* Lf, const GpuContext& ctx);
   void forward_wide_front(std::int32_t s, double* Z, int m, int lane);  // its diagonal block by cuBLAS
   /// Where the large fronts run: side stream `lane` where there are side streams, else the main stream.
   [[nodiscard]] const GpuContext& lane_context(int lane) const {
@@ -113,7 +120,10 @@ class MultifrontalBackend final : public ComplianceBackend {
   GpuContext ctx_;
   int small_rows_ = 0;
   int fused_cols_ = 0;
-  MultifrontalOrdering ordering_ = MultifrontalOrdering::LeastFill;
+  MultifrontalOrdering ordering_ = MultifrontalOrdering::ShortestCriticalPath;
+  int spread_below_blocks_ = 0;
+  int panel_cols_ = 0;
+  int panel_max_front_cols_ = 0;
   MultifrontalPlan plan_;
   std::vector<Level> levels_;
   int large_count_ = 0;
@@ -246,15 +256,39 @@ void MultifrontalBackend::factor_large_front(std::int32_t s, int info_index, int
   if (B > 0)
     SOFTINV_GPU_CHECK(cudaMemsetAsync(Uf, 0, sizeof(double) * static_cast<std::size_t>(B) * B, stream));
   assemble_front(tables(), s, f, A_.data(), L_.data(), U_.data(), stream);
-  SOFTINV_GPU_CHECK(cusolverDnDpotrf(ctx.cusolver(), CUBLAS_FILL_MODE_LOWER, C, Lf, R, work.data(),
-                                     static_cast<int>(work.capacity()), info_.data() + info_index));
-  if (B == 0) return;
   const double one = 1.0;
   const double minus_one = -1.0;
-  SOFTINV_GPU_CHECK(cublasDtrsm(ctx.cublas(), CUBLAS_SIDE_RIGHT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_T,
-                                CUBLAS_DIAG_NON_UNIT, B, C, &one, Lf, R, Lf + C, R));
+  if (panel_cols_ > 0 && C <= panel_max_front_cols_) {
+    factor_front_by_panels(f, Lf, ctx);
+    SOFTINV_GPU_CHECK(
+        cudaMemsetAsync(info_.data() + info_index, 0, sizeof(int), stream));  // pivots: info_[0]
+  } else {
+    SOFTINV_GPU_CHECK(cusolverDnDpotrf(ctx.cusolver(), CUBLAS_FILL_MODE_LOWER, C, Lf, R, work.data(),
+                                       static_cast<int>(work.capacity()), info_.data() + info_index));
+    if (B > 0)
+      SOFTINV_GPU_CHECK(cublasDtrsm(ctx.cublas(), CUBLAS_SIDE_RIGHT, CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_T,
+                                    CUBLAS_DIAG_NON_UNIT, B, C, &one, Lf, R, Lf + C, R));
+  }
+  if (B == 0) return;
   SOFTINV_GPU_CHECK(cublasDsyrk(ctx.cublas(), CUBLAS_FILL_MODE_LOWER, CUBLAS_OP_N, B, C, &minus_one, Lf + C,
                                 R, &one, Uf, B));
+}
+
+void MultifrontalBackend::factor_front_by_panels(const MultifrontalFront& f, double* Lf,
+                                                 const GpuContext& ctx) {
+  const int R = f.rows;
+  const int C = f.cols;
+  const double one = 1.0;
+  const double minus_one = -1.0;
+  for (int j = 0; j < C; j += panel_cols_) {
+    const int nb = std::min(panel_cols_, C - j);
+    factor_front_panel(Lf, R, j, nb, f.first_col, info_.data(), ctx.stream());
+    const int later = C - j - nb;  // the front's later columns, updated for all their rows (the rows
+    if (later == 0) continue;      // above their diagonal too: that upper part is never read)
+    double* panel = Lf + j + nb + static_cast<std::ptrdiff_t>(j) * R;
+    SOFTINV_GPU_CHECK(cublasDgemm(ctx.cublas(), CUBLAS_OP_N, CUBLAS_OP_T, R - j - nb, later, nb, &minus_one,
+                                  panel, R, panel, R, &one, panel + static_cast<std::ptrdiff_t>(nb) * R, R));
+  }
 }
 
 void MultifrontalBackend::factorize(const SparseMatrix& A) {
@@ -325,9 +359,9 @@ void MultifrontalBackend::forward(double* Z, int m) {
     const bool branch = branches_ != nullptr && wide > 0;
     if (branch) branches_->fork(s);
     forward_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count,
-                         level.max_small_rows, L_.data(), Z, ld, m, s);
+                         level.max_small_rows, L_.data(), Z, ld, m, spread_below_blocks_, s);
     forward_large_diag(tables(), level_fronts_.data() + level.begin + level.small_count, level.fused_count,
-                       level.max_fused_cols, L_.data(), Z, ld, m, s);
+                       level.max_fused_cols, L_.data(), Z, ld, m, spread_below_blocks_, s);
     for (int k = 0; k < wide; ++k)
       forward_wide_front(level.large[static_cast<std::size_t>(level.fused_count + k)], Z, m, k % lanes());
     if (branch) branches_->join(s);
@@ -402,7 +436,10 @@ void MultifrontalBackend::compliance(const SparseRowMatrix& H, Eigen::MatrixXd& 
 
 std::unique_ptr<ComplianceBackend> make_multifrontal_backend(const MultifrontalOptions& options) {
   for (const auto& [name, value] : {std::pair{"small_front_rows", options.small_front_rows},
-                                    std::pair{"fused_solve_cols", options.fused_solve_cols}})
+                                    std::pair{"fused_solve_cols", options.fused_solve_cols},
+                                    std::pair{"spread_below_blocks", options.spread_below_blocks},
+                                    std::pair{"panel_cols", options.panel_cols},
+                                    std::pair{"panel_max_front_cols", options.panel_max_front_cols}})
     if (value < 0)  // before any device call
       throw InvalidArgument(std::string(kName) + ": MultifrontalOptions::" + name +
                             ": expected 0 or more, got " + std::to_string(value));

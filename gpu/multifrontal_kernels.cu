@@ -306,7 +306,7 @@ __device__ void store_diag_block(const double (&v)[kDiagStage], int nb, double* 
   }
 }
 
-/// One block per (front, chunk of kForwardChunk right-hand sides): the front's diagonal block
+/// One block per (front, chunk of `chunk` ≤ kForwardChunk right-hand sides): the front's diagonal block
 /// X ← L₁₁⁻¹ X by panels of kDiagPanel columns, X (cols × chunk) in shared memory. Per panel: each thread
 /// loads, into registers, its first row of the update and its share of the next panel's triangle, then a
 /// warp per right-hand side solves the panel's triangle (shuffles; the triangle staged in shared memory
@@ -318,7 +318,7 @@ __device__ void store_diag_block(const double (&v)[kDiagStage], int nb, double* 
 template <bool kBelow>
 __global__ void __launch_bounds__(kMaxThreads)
     forward_fronts_kernel(MultifrontalTables t, const std::int32_t* front_list, const double* L, double* Z,
-                          std::int64_t ldz, int m) {
+                          std::int64_t ldz, int m, int chunk) {
   extern __shared__ double X[];  // X[c * C + j]: right-hand side c of the chunk, the front's column j
   __shared__ double D[2][kDiagPanel * kDiagPanel];  // this panel's triangle and the next one's
   __shared__ double Dinv[2][kDiagPanel];
@@ -327,8 +327,8 @@ __global__ void __launch_bounds__(kMaxThreads)
   const int C = f.cols;
   const int B = kBelow ? R - C : 0;   // the rows below this kernel updates
   double* Y = X + C * kForwardChunk;  // Y[c * B + k]: what the front subtracts from its row k below
-  const int c0 = static_cast<int>(blockIdx.y) * kForwardChunk;
-  const int mc = min(kForwardChunk, m - c0);
+  const int c0 = static_cast<int>(blockIdx.y) * chunk;
+  const int mc = min(chunk, m - c0);
   const int groups = (mc + kForwardCarry - 1) / kForwardCarry;
   const double* Lf = L + f.x_offset;
   double* Zc = Z + static_cast<std::int64_t>(c0) * ldz + f.first_col;
@@ -405,6 +405,78 @@ __global__ void __launch_bounds__(kMaxThreads)
     for (int e = threadIdx.x; e < B * mc; e += blockDim.x)
       atomicAdd(&Zb[rows[e % B] + static_cast<std::int64_t>(e / B) * ldz], -Y[e]);
   }
+}
+
+/// Threads of solve_panel_below_kernel (one per row below the panel's diagonal block).
+constexpr int kPanelBelowThreads = 128;
+
+/// One warp: the nb × nb diagonal block (nb ≤ 32) of the panel at column j0 of a front (R rows,
+/// column-major, its earlier panels' updates applied), Cholesky-factorised in place: lane r holds row r
+/// in registers and the columns are eliminated with shuffles, as factor_diagonal_block does for the small
+/// fronts. A pivot that is not positive (or NaN) is the same in every lane; lane 0 reports it.
+__global__ void __launch_bounds__(32)
+    factor_panel_diag_kernel(double* Lf, int R, int j0, int nb, int first_col, int* failed_column) {
+  const int lane = static_cast<int>(threadIdx.x);
+  double* diag = Lf + j0 + static_cast<std::int64_t>(j0) * R;
+  double a[kMaxPanelCols];
+#pragma unroll
+  for (int c = 0; c < kMaxPanelCols; ++c)
+    a[c] = lane < nb && c <= lane ? diag[lane + static_cast<std::int64_t>(c) * R] : 0.0;
+#pragma unroll
+  for (int jj = 0; jj < kMaxPanelCols; ++jj) {
+    if (jj >= nb) break;
+    const double d = __shfl_sync(0xffffffffU, a[jj], jj);
+    if (!(d > 0.0)) {
+      if (lane == 0) atomicMin(failed_column, first_col + j0 + jj);
+      return;
+    }
+    const double inv = rsqrt(d);  // 1 / L(jj, jj)
+    if (lane == jj)
+      a[jj] = d * inv;
+    else if (lane > jj)
+      a[jj] *= inv;
+#pragma unroll
+    for (int kk = jj + 1; kk < kMaxPanelCols; ++kk) {
+      const double lk = __shfl_sync(0xffffffffU, a[jj], kk);  // L(kk, jj), held by lane kk
+      if (lane >= kk) a[kk] -= a[jj] * lk;
+    }
+  }
+#pragma unroll
+  for (int c = 0; c < kMaxPanelCols; ++c)
+    if (lane < nb && c <= lane) diag[lane + static_cast<std::int64_t>(c) * R] = a[c];
+}
+
+/// One thread per row i ≥ j0 + nb of the front: L(i, panel) ← A(i, panel) L₁₁⁻ᵀ, L₁₁ the panel's factorised
+/// diagonal block (staged in shared memory, column-major, read as broadcasts) and the row in registers
+/// (forward substitution, right-looking: each solved entry is subtracted from the later ones at once).
+template <int kCols>
+__global__ void __launch_bounds__(kPanelBelowThreads)
+    solve_panel_below_kernel(double* Lf, int R, int j0, int nb) {
+  __shared__ double D[kCols * kCols];  // D[q + kCols · p] = L(j0 + q, j0 + p), zero above and past nb
+  __shared__ double Dinv[kCols];
+  const double* diag = Lf + j0 + static_cast<std::int64_t>(j0) * R;
+  for (int e = static_cast<int>(threadIdx.x); e < kCols * kCols; e += kPanelBelowThreads) {
+    const int q = e % kCols;
+    const int p = e / kCols;
+    D[e] = q < nb && p < nb && q >= p ? diag[q + static_cast<std::int64_t>(p) * R] : 0.0;
+    if (q == p) Dinv[p] = p < nb ? 1.0 / diag[p + static_cast<std::int64_t>(p) * R] : 0.0;
+  }
+  __syncthreads();
+  const int i = j0 + nb + static_cast<int>(blockIdx.x * kPanelBelowThreads + threadIdx.x);
+  if (i >= R) return;
+  double* row = Lf + i + static_cast<std::int64_t>(j0) * R;
+  double x[kCols];
+#pragma unroll
+  for (int p = 0; p < kCols; ++p) x[p] = p < nb ? row[static_cast<std::int64_t>(p) * R] : 0.0;
+#pragma unroll
+  for (int p = 0; p < kCols; ++p) {
+    x[p] *= Dinv[p];  // zero past nb
+#pragma unroll
+    for (int q = p + 1; q < kCols; ++q) x[q] -= D[q + kCols * p] * x[p];
+  }
+#pragma unroll
+  for (int p = 0; p < kCols; ++p)
+    if (p < nb) row[static_cast<std::int64_t>(p) * R] = x[p];
 }
 
 /// Rows of one tile of forward_below_kernel, and the depth of its staged slice of X.
@@ -592,6 +664,20 @@ void factor_small_fronts(const MultifrontalTables& t, const std::int32_t* front_
   check_launch("factor_small_fronts_kernel");
 }
 
+void factor_front_panel(double* Lf, int R, int j0, int nb, int first_col, int* failed_column,
+                        cudaStream_t stream) {
+  factor_panel_diag_kernel<<<1, 32, 0, stream>>>(Lf, R, j0, nb, first_col, failed_column);
+  check_launch("factor_panel_diag_kernel");
+  const int below = R - j0 - nb;
+  if (below <= 0) return;
+  const auto blocks = static_cast<unsigned>((below + kPanelBelowThreads - 1) / kPanelBelowThreads);
+  if (nb <= 16)
+    solve_panel_below_kernel<16><<<blocks, kPanelBelowThreads, 0, stream>>>(Lf, R, j0, nb);
+  else
+    solve_panel_below_kernel<kMaxPanelCols><<<blocks, kPanelBelowThreads, 0, stream>>>(Lf, R, j0, nb);
+  check_launch("solve_panel_below_kernel");
+}
+
 void assemble_front(const MultifrontalTables& t, std::int32_t front, const MultifrontalFront& f,
                     const double* A, double* L, double* U, cudaStream_t stream) {
   const dim3 grid(kAssembleBlocks, static_cast<unsigned>(1 + f.child_end - f.child_begin));
@@ -599,26 +685,34 @@ void assemble_front(const MultifrontalTables& t, std::int32_t front, const Multi
   check_launch("assemble_front_kernel");
 }
 
+int forward_chunk(int count, int m, int spread_below_blocks) {
+  int chunk = kForwardChunk;
+  const auto blocks = [&] { return static_cast<long long>(count) * ((m + chunk - 1) / chunk); };
+  while (chunk > kForwardCarry && blocks() < spread_below_blocks) chunk /= 2;
+  return chunk;
+}
+
 void forward_small_fronts(const MultifrontalTables& t, const std::int32_t* front_list, int count,
                           int max_rows, const double* L, double* Z, std::int64_t ldz, int m,
-                          cudaStream_t stream) {
+                          int spread_below_blocks, cudaStream_t stream) {
   if (count == 0 || m == 0) return;
-  const dim3 grid(static_cast<unsigned>(count),
-                  static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
+  const int chunk = forward_chunk(count, m, spread_below_blocks);
+  const dim3 grid(static_cast<unsigned>(count), static_cast<unsigned>((m + chunk - 1) / chunk));
   const std::size_t bytes = forward_front_bytes(max_rows);
   forward_fronts_kernel<true><<<grid, threads_for(static_cast<long long>(grid.x) * grid.y), bytes, stream>>>(
-      t, front_list, L, Z, ldz, m);
+      t, front_list, L, Z, ldz, m, chunk);
   check_launch("forward_fronts_kernel (small fronts)");
 }
 
 void forward_large_diag(const MultifrontalTables& t, const std::int32_t* front_list, int count, int max_cols,
-                        const double* L, double* Z, std::int64_t ldz, int m, cudaStream_t stream) {
+                        const double* L, double* Z, std::int64_t ldz, int m, int spread_below_blocks,
+                        cudaStream_t stream) {
   if (count == 0 || m == 0) return;
-  const dim3 grid(static_cast<unsigned>(count),
-                  static_cast<unsigned>((m + kForwardChunk - 1) / kForwardChunk));
+  const int chunk = forward_chunk(count, m, spread_below_blocks);
+  const dim3 grid(static_cast<unsigned>(count), static_cast<unsigned>((m + chunk - 1) / chunk));
   forward_fronts_kernel<false>
       <<<grid, threads_for(static_cast<long long>(grid.x) * grid.y), forward_large_bytes(max_cols), stream>>>(
-          t, front_list, L, Z, ldz, m);
+          t, front_list, L, Z, ldz, m, chunk);
   check_launch("forward_fronts_kernel (large fronts' diagonal blocks)");
 }
 

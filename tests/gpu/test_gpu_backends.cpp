@@ -118,13 +118,25 @@ TEST(GpuBackends, MultifrontalIsEquivalentToReference) {
   expect_equivalent_to_reference(BackendKind::GpuMultifrontal);
 }
 
-/// Fronts above 24 rows go to cuSOLVER potrf and cuBLAS trsm / syrk, and in the solves to the large
-/// fronts' batched kernels: most of every body's fronts.
+/// Fronts above 24 rows (most of every body's fronts) go to the large fronts' path: factorised by panels
+/// of 32 columns (the default), of 7 (a width that divides no front evenly, many panels a front) and of
+/// 1, or by cuSOLVER potrf and cuBLAS trsm (0), or the two by width; then cuBLAS syrk, and in the solves the
+/// large fronts' batched kernels.
 TEST(GpuBackends, MultifrontalLibraryPathIsEquivalentToReference) {
   SOFTINV_SKIP_WITHOUT_DEVICE();
-  gpu::MultifrontalOptions options;
-  options.small_front_rows = 24;
-  expect_equivalent_to_reference([options] { return gpu::make_multifrontal_backend(options); });
+  for (const int panel : {32, 7, 1, 0}) {
+    SCOPED_TRACE("panel_cols " + std::to_string(panel));
+    gpu::MultifrontalOptions options;
+    options.small_front_rows = 24;
+    options.panel_cols = panel;
+    options.panel_max_front_cols = 1 << 30;  // every large front
+    expect_equivalent_to_reference([options] { return gpu::make_multifrontal_backend(options); });
+  }
+  SCOPED_TRACE("fronts of up to 40 columns by panels, wider ones by cuSOLVER, in one factorisation");
+  gpu::MultifrontalOptions mixed;
+  mixed.small_front_rows = 24;
+  mixed.panel_max_front_cols = 40;
+  expect_equivalent_to_reference([mixed] { return gpu::make_multifrontal_backend(mixed); });
 }
 
 /// The forward solves' diagonal blocks wider than 40 columns by cuBLAS trsm, the others by the batched
@@ -140,13 +152,25 @@ TEST(GpuBackends, MultifrontalWideFrontsAreEquivalentToReference) {
   }
 }
 
-/// The shortest-critical-path ordering: METIS's tree where AMD's is a chain (the shared trunk), the same
-/// kernels on another tree.
-TEST(GpuBackends, MultifrontalShortestPathOrderingIsEquivalentToReference) {
+/// The least-fill ordering (the default before 2026-12-22's device run): AMD's chain of single fronts on
+/// the shared trunk where the default takes METIS's tree, the same kernels on another tree.
+TEST(GpuBackends, MultifrontalLeastFillOrderingIsEquivalentToReference) {
   SOFTINV_SKIP_WITHOUT_DEVICE();
   gpu::MultifrontalOptions options;
-  options.ordering = gpu::MultifrontalOrdering::ShortestCriticalPath;
+  options.ordering = gpu::MultifrontalOrdering::LeastFill;
   expect_equivalent_to_reference([options] { return gpu::make_multifrontal_backend(options); });
+}
+
+/// Every forward launch with 16 right-hand sides a block (spread off), and every one with 4 (spread on
+/// whatever the launch's size): the kernels' chunk is a parameter, and both ends of its range give W.
+TEST(GpuBackends, MultifrontalRightHandSideChunksAreEquivalentToReference) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  for (const int spread : {0, 1 << 30}) {
+    SCOPED_TRACE("spread_below_blocks " + std::to_string(spread));
+    gpu::MultifrontalOptions options;
+    options.spread_below_blocks = spread;
+    expect_equivalent_to_reference([options] { return gpu::make_multifrontal_backend(options); });
+  }
 }
 
 TEST(GpuBackends, MultifrontalOptionsOutOfRangeAreRefused) {
@@ -157,6 +181,15 @@ TEST(GpuBackends, MultifrontalOptionsOutOfRangeAreRefused) {
   gpu::MultifrontalOptions negative_cols;
   negative_cols.fused_solve_cols = -1;
   EXPECT_THROW(gpu::make_multifrontal_backend(negative_cols), InvalidArgument);
+  gpu::MultifrontalOptions negative_panel;
+  negative_panel.panel_cols = -1;
+  EXPECT_THROW(gpu::make_multifrontal_backend(negative_panel), InvalidArgument);
+  gpu::MultifrontalOptions negative_panel_fronts;
+  negative_panel_fronts.panel_max_front_cols = -1;
+  EXPECT_THROW(gpu::make_multifrontal_backend(negative_panel_fronts), InvalidArgument);
+  gpu::MultifrontalOptions negative_spread;
+  negative_spread.spread_below_blocks = -1;
+  EXPECT_THROW(gpu::make_multifrontal_backend(negative_spread), InvalidArgument);
   SOFTINV_SKIP_WITHOUT_DEVICE();
   gpu::MultifrontalOptions too_large;
   too_large.small_front_rows = 100000;  // no block's shared memory holds 100,000 rows
@@ -254,6 +287,32 @@ TEST(GpuBackends, NonFiniteMatrixThrowsNumericalError) {
     auto backend = make_gpu(kind);
     backend->analyze(bad);
     EXPECT_THROW(backend->factorize(bad), NumericalError) << backend_kind_name(kind);
+  }
+}
+
+/// Every front of more than one row on the large fronts' path (small_front_rows 1), so that the first bad
+/// pivot is met by the panel kernels (32, 7) or by cuSOLVER potrf (0): each reports it, and the backend
+/// then factorises a good matrix of the same pattern.
+TEST(GpuBackends, MultifrontalLargeFrontsReportABadPivot) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  const Body body = box_body(6, 3, 3, 5.0);
+  SparseMatrix bad_pivot = body.A;  // one DoF's stiffness negative: a pivot somewhere inside the elimination
+  const Index mid = bad_pivot.rows() / 2;
+  bad_pivot.coeffRef(mid, mid) = -1e6 * std::abs(bad_pivot.coeff(mid, mid));
+  const SparseMatrix bad = bad_pivot;
+  const SparseMatrix negated = -body.A;  // the first pivot
+  for (const int panel : {32, 7, 0}) {
+    SCOPED_TRACE("panel_cols " + std::to_string(panel));
+    gpu::MultifrontalOptions options;
+    options.small_front_rows = 1;
+    options.panel_cols = panel;
+    options.panel_max_front_cols = 1 << 30;
+    for (const SparseMatrix* A : {&negated, &bad}) {
+      auto backend = gpu::make_multifrontal_backend(options);
+      backend->analyze(*A);
+      EXPECT_THROW(backend->factorize(*A), NumericalError);
+      backend->factorize(body.A);  // and then a good matrix of the same pattern factorises
+    }
   }
 }
 
