@@ -317,7 +317,7 @@ void register_multifrontal_variants() {
       return softinv::gpu::make_multifrontal_backend(options);
     });
   }
-  for (const int cols : {0, 256, 1024, 1600}) {
+  for (const int cols : {0, 512, 1600}) {
     softinv::gpu::MultifrontalOptions options;
     options.fused_solve_cols = cols;
     variants.emplace_back("fused_solve_cols:" + std::to_string(cols), [options](Index /*dofs*/) {

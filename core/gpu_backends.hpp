@@ -78,8 +78,9 @@ struct MultifrontalOptions {
   /// most this many columns are solved by a batched kernel of our own, one launch per level, and the rows
   /// below every larger front by another; wider diagonal blocks by cuBLAS trsm each. 0: every one by cuBLAS;
   /// the device's limit (its shared memory holds 16 right-hand sides of the block: about 1,800 columns on
-  /// an H100 or H200) caps it.
-  int fused_solve_cols = 512;
+  /// an H100 or H200) caps it. 1024 since the right-hand sides are spread (spread_below_blocks): W on the
+  /// H100 against 512, one run, 6k box 0.92 -> 0.79 ms, 60k 7.69 -> 7.18 ms, the trunk and cup the same.
+  int fused_solve_cols = 1024;
   /// A launch of the forward solve of W's right-hand sides with fewer blocks than this (a level of one or
   /// a few fronts: the top of the tree, its critical path) gives each block 8, then 4 right-hand sides
   /// instead of 16, so that more multiprocessors share the level's latency-bound panel walk. 0: always 16
