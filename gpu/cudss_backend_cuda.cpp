@@ -278,7 +278,7 @@ void CudssBackend::analyze(const SparseMatrix& A) {
 void CudssBackend::factorize(const SparseMatrix& A) {
   const auto start = std::chrono::steady_clock::now();
   check_same_pattern(A, n_, nnz_A_, kCudssName);
-  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kCudssName);
+  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kCudssName);  // before cuDSS sees it
   factorized_ = false;
   upload_values(A);
   if (factorized_once_)

@@ -294,13 +294,15 @@ void MultifrontalBackend::factor_front_by_panels(const MultifrontalFront& f, dou
 void MultifrontalBackend::factorize(const SparseMatrix& A) {
   const auto start = std::chrono::steady_clock::now();
   check_same_pattern(A, n_, nnz_A_, kName);
-  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kName);
   factorized_ = false;
   const cudaStream_t s = ctx_.stream();
   A_.upload(A.valuePtr(), static_cast<std::size_t>(A.nonZeros()), s);
   info_host_.data()[0] = static_cast<int>(n_);
   SOFTINV_GPU_CHECK(cudaMemcpyAsync(info_.data(), info_host_.data(), sizeof(int), cudaMemcpyHostToDevice, s));
   factor_graph_.run(s, [this] { record_factor(); });
+  // While the device factorises: a non-finite entry is then named here (the factor of such a matrix is
+  // discarded) rather than reported as a bad pivot.
+  check_finite(A.valuePtr(), A.nonZeros(), "the system matrix", kName);
   check_pivots();
   factorized_ = true;
   timings_.factorize_ms = elapsed_ms(start);

@@ -306,6 +306,62 @@ __device__ void store_diag_block(const double (&v)[kDiagStage], int nb, double* 
   }
 }
 
+/// forward_fronts_kernel's triangle of one panel: X[c · C + j0 .. + nb] ← D⁻¹ X for the chunk's mc
+/// right-hand sides, a warp per right-hand side, lane r holding row r, eliminated with shuffles; D the
+/// panel's triangle (kDiagPanel², column-major, zero past nb) and Dinv its diagonal's reciprocals.
+__device__ __forceinline__ void solve_panel_triangle(double* X, int C, int j0, int nb, int mc, const double* D,
+                                     const double* Dinv) {
+  const int lane = static_cast<int>(threadIdx.x % 32);
+  for (int c = static_cast<int>(threadIdx.x / 32); c < mc; c += static_cast<int>(blockDim.x / 32)) {
+    double v = lane < nb ? X[c * C + j0 + lane] : 0.0;
+    for (int r = 0; r < nb; ++r) {
+      const double xr = __shfl_sync(0xffffffffU, v, r) * Dinv[r];
+      if (lane == r)
+        v = xr;
+      else if (lane > r)
+        v -= D[lane + kDiagPanel * r] * xr;  // zero past nb
+    }
+    if (lane < nb) X[c * C + j0 + lane] = v;
+  }
+}
+
+/// forward_fronts_kernel's update after one panel: the front's w later columns (X) and its B rows below
+/// (Y, accumulated) minus L(rows, panel) times the panel's solved X; a row and kForwardCarry right-hand
+/// sides per work item, L read from global memory down its columns, the thread's first item's row from
+/// `lfirst` (loaded before the panel's triangle).
+__device__ __forceinline__ void update_after_panel(const double* Lf, int R, int B, double* X, double* Y, int j0, int nb, int w,
+                                   int mc, const double (&lfirst)[kDiagPanel]) {
+  const int C = j0 + nb + w;
+  const int wb = w + B;
+  const int groups = (mc + kForwardCarry - 1) / kForwardCarry;
+  const int first = static_cast<int>(threadIdx.x);
+  for (int e = first; e < wb * groups; e += blockDim.x) {
+    const int r = e % wb;
+    const int g = e / wb;
+    int cols[kForwardCarry];
+#pragma unroll
+    for (int q = 0; q < kForwardCarry; ++q) cols[q] = min(g * kForwardCarry + q, mc - 1) * C + j0;
+    double acc[kForwardCarry] = {};
+    const double* lrow = Lf + j0 + nb + r + static_cast<std::int64_t>(j0) * R;
+#pragma unroll
+    for (int p = 0; p < kDiagPanel; ++p) {
+      if (p >= nb) break;
+      const double l = e == first ? lfirst[p] : lrow[static_cast<std::int64_t>(p) * R];
+#pragma unroll
+      for (int q = 0; q < kForwardCarry; ++q) acc[q] += l * X[cols[q] + p];
+    }
+#pragma unroll
+    for (int q = 0; q < kForwardCarry; ++q) {
+      const int c = g * kForwardCarry + q;
+      if (c >= mc) break;
+      if (r < w)
+        X[c * C + j0 + nb + r] -= acc[q];
+      else
+        Y[c * B + r - w] += acc[q];
+    }
+  }
+}
+
 /// One block per (front, chunk of `chunk` ≤ kForwardChunk right-hand sides): the front's diagonal block
 /// X ← L₁₁⁻¹ X by panels of kDiagPanel columns, X (cols × chunk) in shared memory. Per panel: each thread
 /// loads, into registers, its first row of the update and its share of the next panel's triangle, then a
@@ -332,7 +388,6 @@ __global__ void __launch_bounds__(kMaxThreads)
   const int groups = (mc + kForwardCarry - 1) / kForwardCarry;
   const double* Lf = L + f.x_offset;
   double* Zc = Z + static_cast<std::int64_t>(c0) * ldz + f.first_col;
-  const int lane = static_cast<int>(threadIdx.x % 32);
   for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
     X[e] = Zc[e % C + static_cast<std::int64_t>(e / C) * ldz];
   for (int e = threadIdx.x; e < B * mc; e += blockDim.x) Y[e] = 0.0;
@@ -355,46 +410,10 @@ __global__ void __launch_bounds__(kMaxThreads)
       for (int p = 0; p < kDiagPanel; ++p) lfirst[p] = p < nb ? lrow[static_cast<std::int64_t>(p) * R] : 0.0;
     }
     if (w > 0) load_diag_block(Lf, R, j0 + nb, next_nb, staged);
-    const double* Dp = D[buf];
-    const double* Dinvp = Dinv[buf];
-    for (int c = static_cast<int>(threadIdx.x / 32); c < mc; c += static_cast<int>(blockDim.x / 32)) {
-      double v = lane < nb ? X[c * C + j0 + lane] : 0.0;
-      for (int r = 0; r < nb; ++r) {
-        const double xr = __shfl_sync(0xffffffffU, v, r) * Dinvp[r];
-        if (lane == r)
-          v = xr;
-        else if (lane > r)
-          v -= Dp[lane + kDiagPanel * r] * xr;  // zero past nb
-      }
-      if (lane < nb) X[c * C + j0 + lane] = v;
-    }
+    solve_panel_triangle(X, C, j0, nb, mc, D[buf], Dinv[buf]);
     if (w > 0) store_diag_block(staged, next_nb, D[buf ^ 1], Dinv[buf ^ 1]);  // read after the barrier
     __syncthreads();                                                          // the panel's X is solved
-    for (int e = first; e < wb * groups; e += blockDim.x) {
-      const int r = e % wb;
-      const int g = e / wb;
-      int cols[kForwardCarry];
-#pragma unroll
-      for (int q = 0; q < kForwardCarry; ++q) cols[q] = min(g * kForwardCarry + q, mc - 1) * C + j0;
-      double acc[kForwardCarry] = {};
-      const double* lrow = Lf + j0 + nb + r + static_cast<std::int64_t>(j0) * R;
-#pragma unroll
-      for (int p = 0; p < kDiagPanel; ++p) {
-        if (p >= nb) break;
-        const double l = e == first ? lfirst[p] : lrow[static_cast<std::int64_t>(p) * R];
-#pragma unroll
-        for (int q = 0; q < kForwardCarry; ++q) acc[q] += l * X[cols[q] + p];
-      }
-#pragma unroll
-      for (int q = 0; q < kForwardCarry; ++q) {
-        const int c = g * kForwardCarry + q;
-        if (c >= mc) break;
-        if (r < w)
-          X[c * C + j0 + nb + r] -= acc[q];
-        else
-          Y[c * B + r - w] += acc[q];
-      }
-    }
+    update_after_panel(Lf, R, B, X, Y, j0, nb, w, mc, lfirst);
     __syncthreads();  // X's later rows are updated before the next panel's triangle
   }
   for (int e = threadIdx.x; e < C * mc; e += blockDim.x)
