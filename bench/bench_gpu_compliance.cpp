@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <exception>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
@@ -303,53 +304,37 @@ void register_cudss_variants() {
   register_variants("Cudss", BackendKind::GpuCudss, variants);
 }
 
+/// Adds `<name>:<v>` for each v of `values`: gpu-multifrontal with the option `field` set to v.
+void add_multifrontal_variants(std::vector<std::pair<std::string, BackendMaker>>& variants,
+                               const std::string& name, int softinv::gpu::MultifrontalOptions::*field,
+                               std::initializer_list<int> values) {
+  for (const int v : values) {
+    softinv::gpu::MultifrontalOptions options;
+    options.*field = v;
+    variants.emplace_back(name + ":" + std::to_string(v), [options](Index /*dofs*/) {
+      return softinv::gpu::make_multifrontal_backend(options);
+    });
+  }
+}
+
 /// gpu-multifrontal with fewer fronts in shared memory (the rest through cuSOLVER and cuBLAS), with
 /// narrower or wider diagonal blocks in the forward solves' batched kernel (the rest by cuBLAS trsm): where
 /// the splits between the paths pay; with the least-fill ordering instead of the shortest critical path;
 /// with the forward solve's right-hand sides spread over more blocks never (0) or on larger levels; and
 /// with the large fronts factorised by cuSOLVER potrf + cuBLAS trsm (panel_cols:0) or by narrower panels.
 void register_multifrontal_variants() {
+  using Options = softinv::gpu::MultifrontalOptions;
   std::vector<std::pair<std::string, BackendMaker>> variants;
-  for (const int rows : {32, 128}) {
-    softinv::gpu::MultifrontalOptions options;
-    options.small_front_rows = rows;
-    variants.emplace_back("small_front_rows:" + std::to_string(rows), [options](Index /*dofs*/) {
-      return softinv::gpu::make_multifrontal_backend(options);
-    });
-  }
-  for (const int cols : {0, 512, 1600}) {
-    softinv::gpu::MultifrontalOptions options;
-    options.fused_solve_cols = cols;
-    variants.emplace_back("fused_solve_cols:" + std::to_string(cols), [options](Index /*dofs*/) {
-      return softinv::gpu::make_multifrontal_backend(options);
-    });
-  }
-  softinv::gpu::MultifrontalOptions least_fill;
+  add_multifrontal_variants(variants, "small_front_rows", &Options::small_front_rows, {32, 128});
+  add_multifrontal_variants(variants, "fused_solve_cols", &Options::fused_solve_cols, {0, 512, 1600});
+  Options least_fill;
   least_fill.ordering = softinv::gpu::MultifrontalOrdering::LeastFill;
   variants.emplace_back("ordering:least_fill", [least_fill](Index /*dofs*/) {
     return softinv::gpu::make_multifrontal_backend(least_fill);
   });
-  for (const int cols : {0, 16}) {
-    softinv::gpu::MultifrontalOptions options;
-    options.panel_cols = cols;
-    variants.emplace_back("panel_cols:" + std::to_string(cols), [options](Index /*dofs*/) {
-      return softinv::gpu::make_multifrontal_backend(options);
-    });
-  }
-  for (const int cols : {256, 1 << 30}) {
-    softinv::gpu::MultifrontalOptions options;
-    options.panel_max_front_cols = cols;
-    variants.emplace_back("panel_max_front_cols:" + std::to_string(cols), [options](Index /*dofs*/) {
-      return softinv::gpu::make_multifrontal_backend(options);
-    });
-  }
-  for (const int blocks : {0, 264}) {
-    softinv::gpu::MultifrontalOptions options;
-    options.spread_below_blocks = blocks;
-    variants.emplace_back("spread_below_blocks:" + std::to_string(blocks), [options](Index /*dofs*/) {
-      return softinv::gpu::make_multifrontal_backend(options);
-    });
-  }
+  add_multifrontal_variants(variants, "panel_cols", &Options::panel_cols, {0, 16});
+  add_multifrontal_variants(variants, "panel_max_front_cols", &Options::panel_max_front_cols, {256, 1 << 30});
+  add_multifrontal_variants(variants, "spread_below_blocks", &Options::spread_below_blocks, {0, 264});
   register_variants("Multifrontal", BackendKind::GpuMultifrontal, variants);
 }
 

@@ -175,21 +175,13 @@ TEST(GpuBackends, MultifrontalRightHandSideChunksAreEquivalentToReference) {
 
 TEST(GpuBackends, MultifrontalOptionsOutOfRangeAreRefused) {
   if (!gpu::compiled()) GTEST_SKIP() << "built without CUDA: the stub refuses every option set alike";
-  gpu::MultifrontalOptions negative;
-  negative.small_front_rows = -1;
-  EXPECT_THROW(gpu::make_multifrontal_backend(negative), InvalidArgument);  // checked before the device
-  gpu::MultifrontalOptions negative_cols;
-  negative_cols.fused_solve_cols = -1;
-  EXPECT_THROW(gpu::make_multifrontal_backend(negative_cols), InvalidArgument);
-  gpu::MultifrontalOptions negative_panel;
-  negative_panel.panel_cols = -1;
-  EXPECT_THROW(gpu::make_multifrontal_backend(negative_panel), InvalidArgument);
-  gpu::MultifrontalOptions negative_panel_fronts;
-  negative_panel_fronts.panel_max_front_cols = -1;
-  EXPECT_THROW(gpu::make_multifrontal_backend(negative_panel_fronts), InvalidArgument);
-  gpu::MultifrontalOptions negative_spread;
-  negative_spread.spread_below_blocks = -1;
-  EXPECT_THROW(gpu::make_multifrontal_backend(negative_spread), InvalidArgument);
+  using Options = gpu::MultifrontalOptions;
+  for (int Options::*field : {&Options::small_front_rows, &Options::fused_solve_cols, &Options::panel_cols,
+                              &Options::panel_max_front_cols, &Options::spread_below_blocks}) {
+    Options negative;
+    negative.*field = -1;
+    EXPECT_THROW(gpu::make_multifrontal_backend(negative), InvalidArgument);  // checked before the device
+  }
   SOFTINV_SKIP_WITHOUT_DEVICE();
   gpu::MultifrontalOptions too_large;
   too_large.small_front_rows = 100000;  // no block's shared memory holds 100,000 rows
