@@ -287,7 +287,11 @@ void MultifrontalFactor::factor_front(int s) {
   std::vector<double>& U = updates_[static_cast<std::size_t>(s)];
   double* F = x_ + f.x_offset;  // the front's first cols columns: L's block, rows × cols
   std::fill_n(F, static_cast<Index>(f.rows) * f.cols, 0.0);
-  U.assign(static_cast<std::size_t>(below * below), 0.0);  // the rest: the update matrix, below × below
+  // The rest: the update matrix, below × below, of which only the lower triangle is ever written or read
+  // (the children's extend-add, the gram below, the parent's extend-add): zeroing it alone halves the
+  // memset, in which callgrind counted a fifth of the trunk and cup factorisation's instructions.
+  U.resize(static_cast<std::size_t>(below * below));
+  for (Index q = 0; q < below; ++q) std::fill_n(U.data() + q * below + q, below - q, 0.0);
   for (int e = entry_start_[static_cast<std::size_t>(s)]; e < entry_start_[static_cast<std::size_t>(s) + 1];
        ++e)
     F[entry_offset_[static_cast<std::size_t>(e)]] = values_[entry_source_[static_cast<std::size_t>(e)]];
