@@ -82,10 +82,10 @@ std::string_view backend_kind_name(BackendKind kind);
 /// GPU kinds throw NotCompiledError (built without CUDA) or NoDeviceError (no device found).
 std::unique_ptr<ComplianceBackend> make_backend(BackendKind kind, Index num_dofs = 0);
 
-/// With a GPU, `Auto` picks gpu-dense for bodies of at most this many DoFs, else the sparse GPU backend: 0
-/// where gpu-cudss is compiled in (it is the fastest at every size measured), 12,000 where the sparse one is
-/// gpu-multifrontal (cpu/backend_factory.cpp gives the measurements).
-Index auto_dense_max_dofs();
+/// With a GPU, `Auto` picks gpu-multifrontal for bodies of at most this many DoFs, else gpu-cudss: 8,000
+/// where gpu-cudss is compiled in, the largest Index where it is not (cpu/backend_factory.cpp gives the
+/// measurements).
+Index auto_multifrontal_max_dofs();
 
 /// One line per backend: name, compiled in or not, usable here or why not.
 struct BackendInfo {

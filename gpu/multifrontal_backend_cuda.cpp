@@ -58,17 +58,12 @@ struct Level {
 
 class MultifrontalBackend final : public ComplianceBackend {
  public:
-  explicit MultifrontalBackend(const MultifrontalOptions& options) {
+  explicit MultifrontalBackend(const MultifrontalOptions& options) : options_(options) {
     const MultifrontalLimits limits = prepare_multifrontal_kernels();
-    check_option("small_front_rows", options.small_front_rows, limits.small_front_rows);
-    check_option("fused_solve_cols", options.fused_solve_cols, limits.fused_solve_cols);
-    small_rows_ = options.small_front_rows > 0 ? options.small_front_rows : limits.small_front_rows;
-    fused_cols_ = options.fused_solve_cols;
-    ordering_ = options.ordering;
-    spread_below_blocks_ = options.spread_below_blocks;
-    check_option("panel_cols", options.panel_cols, kMaxPanelCols);
-    panel_cols_ = options.panel_cols;
-    panel_max_front_cols_ = options.panel_max_front_cols;
+    check_option("small_front_rows", options.small_front_rows, limits.small_front_rows, "on this device");
+    check_option("fused_solve_cols", options.fused_solve_cols, limits.fused_solve_cols, "on this device");
+    check_option("panel_cols", options.panel_cols, kMaxPanelCols, "(the panel kernels' compile-time width)");
+    if (options_.small_front_rows == 0) options_.small_front_rows = limits.small_front_rows;
   }
 
   [[nodiscard]] std::string name() const override { return kName; }
@@ -84,8 +79,8 @@ class MultifrontalBackend final : public ComplianceBackend {
   void build_levels();
   void record_factor();  // the factorisation's launches, as one graph
   void factor_large_front(std::int32_t s, int info_index, int lane);
-  /// The front's columns by panels of panel_cols_ (factor_front_panel, then a cuBLAS gemm of the later
-  /// columns), on ctx's stream.
+  /// The front's columns by panels of options_.panel_cols (factor_front_panel, then a cuBLAS gemm of the
+  /// later columns), on ctx's stream.
   void factor_front_by_panels(const MultifrontalFront& f, double* Lf, const GpuContext& ctx);
   void forward_wide_front(std::int32_t s, double* Z, int m, int lane);  // its diagonal block by cuBLAS
   /// Where the large fronts run: side stream `lane` where there are side streams, else the main stream.
@@ -111,19 +106,15 @@ class MultifrontalBackend final : public ComplianceBackend {
       throw InvalidArgument(std::string(kName) + ": expected factorize() before " + call + "(), got none");
   }
 
-  static void check_option(const char* name, int value, int limit) {
+  static void check_option(const char* name, int value, int limit, const char* why) {
     if (value < 0 || value > limit)
       throw InvalidArgument(std::string(kName) + ": MultifrontalOptions::" + name + ": expected 0.." +
-                            std::to_string(limit) + " on this device, got " + std::to_string(value));
+                            std::to_string(limit) + " " + why + ", got " + std::to_string(value));
   }
 
   GpuContext ctx_;
-  int small_rows_ = 0;
-  int fused_cols_ = 0;
-  MultifrontalOrdering ordering_ = MultifrontalOrdering::ShortestCriticalPath;
-  int spread_below_blocks_ = 0;
-  int panel_cols_ = 0;
-  int panel_max_front_cols_ = 0;
+  /// As given, but small_front_rows resolved (0: the largest this device's shared memory holds).
+  MultifrontalOptions options_;
   MultifrontalPlan plan_;
   std::vector<Level> levels_;
   int large_count_ = 0;
@@ -161,7 +152,7 @@ void MultifrontalBackend::build_levels() {
     for (const std::int32_t s : fronts) {
       const MultifrontalFront& f = plan_.fronts[static_cast<std::size_t>(s)];
       level.max_cols = std::max(level.max_cols, f.cols);
-      if (f.rows <= small_rows_) {
+      if (f.rows <= options_.small_front_rows) {
         all.push_back(s);
         level.max_small_rows = std::max(level.max_small_rows, f.rows);
         continue;
@@ -170,7 +161,7 @@ void MultifrontalBackend::build_levels() {
         tile_front.push_back(s);
         tile_row.push_back(row);
       }
-      if (f.cols > fused_cols_) {
+      if (f.cols > options_.fused_solve_cols) {
         wide.push_back(s);
         continue;
       }
@@ -200,7 +191,7 @@ void MultifrontalBackend::analyze(const SparseMatrix& A) {
   factorized_ = false;
   reset_graphs();
   reserved_columns_ = 0;
-  plan_ = make_multifrontal_plan(A, ordering_);
+  plan_ = make_multifrontal_plan(A, options_.ordering);
   const cudaStream_t s = ctx_.stream();
   fronts_.upload(plan_.fronts, s);
   row_index_.upload(plan_.row_index, s);
@@ -258,7 +249,7 @@ void MultifrontalBackend::factor_large_front(std::int32_t s, int info_index, int
   assemble_front(tables(), s, f, A_.data(), L_.data(), U_.data(), stream);
   const double one = 1.0;
   const double minus_one = -1.0;
-  if (panel_cols_ > 0 && C <= panel_max_front_cols_) {
+  if (options_.panel_cols > 0 && C <= options_.panel_max_front_cols) {
     factor_front_by_panels(f, Lf, ctx);
     SOFTINV_GPU_CHECK(
         cudaMemsetAsync(info_.data() + info_index, 0, sizeof(int), stream));  // pivots: info_[0]
@@ -280,8 +271,8 @@ void MultifrontalBackend::factor_front_by_panels(const MultifrontalFront& f, dou
   const int C = f.cols;
   const double one = 1.0;
   const double minus_one = -1.0;
-  for (int j = 0; j < C; j += panel_cols_) {
-    const int nb = std::min(panel_cols_, C - j);
+  for (int j = 0; j < C; j += options_.panel_cols) {
+    const int nb = std::min(options_.panel_cols, C - j);
     factor_front_panel(Lf, R, j, nb, f.first_col, info_.data(), ctx.stream());
     const int later = C - j - nb;  // the front's later columns, updated for all their rows (the rows
     if (later == 0) continue;      // above their diagonal too: that upper part is never read)
@@ -361,9 +352,9 @@ void MultifrontalBackend::forward(double* Z, int m) {
     const bool branch = branches_ != nullptr && wide > 0;
     if (branch) branches_->fork(s);
     forward_small_fronts(tables(), level_fronts_.data() + level.begin, level.small_count,
-                         level.max_small_rows, L_.data(), Z, ld, m, spread_below_blocks_, s);
+                         level.max_small_rows, L_.data(), Z, ld, m, options_.spread_below_blocks, s);
     forward_large_diag(tables(), level_fronts_.data() + level.begin + level.small_count, level.fused_count,
-                       level.max_fused_cols, L_.data(), Z, ld, m, spread_below_blocks_, s);
+                       level.max_fused_cols, L_.data(), Z, ld, m, options_.spread_below_blocks, s);
     for (int k = 0; k < wide; ++k)
       forward_wide_front(level.large[static_cast<std::size_t>(level.fused_count + k)], Z, m, k % lanes());
     if (branch) branches_->join(s);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 
 #include "core/compliance_backend.hpp"
@@ -35,17 +36,17 @@ TEST(BackendFactory, AutoPicksCpuWithoutGpuElseByBodySize) {
       EXPECT_EQ(make_backend(BackendKind::Auto, dofs)->name(), "cpu") << dofs << " DoFs, " << why;
     return;
   }
-  const std::string sparse = gpu::cudss_compiled() ? "gpu-cudss" : "gpu-multifrontal";
   if (gpu::cudss_compiled()) {
-    EXPECT_EQ(auto_dense_max_dofs(), 0);
-    EXPECT_EQ(make_backend(BackendKind::Auto, 3000)->name(), "gpu-cudss");  // the trunk's or the cup's size
+    EXPECT_EQ(auto_multifrontal_max_dofs(), 8000);
+    EXPECT_EQ(make_backend(BackendKind::Auto, 3000)->name(), "gpu-multifrontal");  // the trunk's or the cup's size
+    EXPECT_EQ(make_backend(BackendKind::Auto, 8000)->name(), "gpu-multifrontal");  // the threshold itself
+    EXPECT_EQ(make_backend(BackendKind::Auto, 8001)->name(), "gpu-cudss");
+    EXPECT_EQ(make_backend(BackendKind::Auto, 60000)->name(), "gpu-cudss");
   } else {
-    EXPECT_EQ(auto_dense_max_dofs(), 12000);
-    EXPECT_EQ(make_backend(BackendKind::Auto, 3000)->name(), "gpu-dense");
-    EXPECT_EQ(make_backend(BackendKind::Auto, 12000)->name(), "gpu-dense");  // the threshold itself
-    EXPECT_EQ(make_backend(BackendKind::Auto, 12001)->name(), "gpu-multifrontal");
+    EXPECT_EQ(auto_multifrontal_max_dofs(), std::numeric_limits<Index>::max());
+    for (const Index dofs : {Index{3000}, Index{60000}})
+      EXPECT_EQ(make_backend(BackendKind::Auto, dofs)->name(), "gpu-multifrontal") << dofs << " DoFs";
   }
-  EXPECT_EQ(make_backend(BackendKind::Auto, 60000)->name(), sparse);
 }
 
 }  // namespace

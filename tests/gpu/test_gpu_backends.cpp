@@ -173,6 +173,34 @@ TEST(GpuBackends, MultifrontalRightHandSideChunksAreEquivalentToReference) {
   }
 }
 
+/// A box of 20,787 DoFs (the benchmark's 20k box is 19,404), whose top fronts reach hundreds of columns:
+/// the size at which a racy first version of the panel kernel passed every smaller test but reported "not
+/// positive definite" in some benchmark runs. Five factorisations on one backend, each checked against
+/// cpu-ref, so that a race has several chances to show; and the same with every large front by panels.
+TEST(GpuBackends, MultifrontalLargeBoxIsEquivalentToReference) {
+  SOFTINV_SKIP_WITHOUT_DEVICE();
+  const Body body = box_body(40, 12, 12, 3.0);
+  ASSERT_GT(body.A.rows(), 20000);
+  const SparseRowMatrix H = rows_for(body, 100, 77);
+  auto reference = make_backend(BackendKind::CpuRef);
+  reference->analyze(body.A);
+  const Result expected = run_step(*reference, body.A, H, 77);
+  gpu::MultifrontalOptions all_panels;
+  all_panels.panel_max_front_cols = 1 << 30;
+  for (const gpu::MultifrontalOptions& options : {gpu::MultifrontalOptions{}, all_panels}) {
+    SCOPED_TRACE("panel_max_front_cols " + std::to_string(options.panel_max_front_cols));
+    auto backend = gpu::make_multifrontal_backend(options);
+    backend->analyze(body.A);
+    for (int repeat = 0; repeat < 5; ++repeat) {
+      SCOPED_TRACE("factorisation " + std::to_string(repeat));
+      const Result got = run_step(*backend, body.A, H, 77);
+      EXPECT_LT(relative_error(got.W, expected.W), kEquivalenceTol);
+      EXPECT_LT(relative_error(got.free_motion, expected.free_motion), kEquivalenceTol);
+      EXPECT_LT(relative_error(got.correction, expected.correction), kEquivalenceTol);
+    }
+  }
+}
+
 TEST(GpuBackends, MultifrontalOptionsOutOfRangeAreRefused) {
   if (!gpu::compiled()) GTEST_SKIP() << "built without CUDA: the stub refuses every option set alike";
   using Options = gpu::MultifrontalOptions;
