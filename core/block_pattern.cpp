@@ -54,33 +54,55 @@ BlockPattern::BlockPattern(const Eigen::MatrixX4i& T, Index num_nodes) {
       }
     }
   }
-  colour_elements(T, num_nodes);
+  colour_blocks(T, num_nodes);
 }
 
-/// Greedy colouring in element order: each tet takes the smallest colour no tet sharing one of its nodes has.
-void BlockPattern::colour_elements(const Eigen::MatrixX4i& T, Index num_nodes) {
-  std::vector<std::vector<int>> tets_of_node(static_cast<std::size_t>(num_nodes));
-  for (Index e = 0; e < T.rows(); ++e)
-    for (int a = 0; a < 4; ++a)
-      tets_of_node[static_cast<std::size_t>(T(e, a))].push_back(static_cast<int>(e));
-  std::vector<int> colour(static_cast<std::size_t>(T.rows()), -1);
-  std::vector<Index> taken_by;  // taken_by[c] == e: colour c is used by a neighbour of e
-  for (Index e = 0; e < T.rows(); ++e) {
-    for (int a = 0; a < 4; ++a) {
-      for (int other : tets_of_node[static_cast<std::size_t>(T(e, a))]) {
-        const int c = colour[static_cast<std::size_t>(other)];
-        if (c >= 0) taken_by[static_cast<std::size_t>(c)] = e;
+/// Blocks of kBlockTets tets in the order of their smallest node, then a greedy colouring of the blocks in
+/// that order: each takes the smallest colour that no block sharing one of its nodes has.
+void BlockPattern::colour_blocks(const Eigen::MatrixX4i& T, Index num_nodes) {
+  const auto num_tets = static_cast<std::size_t>(T.rows());
+  block_elements_.resize(num_tets);
+  for (std::size_t e = 0; e < num_tets; ++e) block_elements_[e] = static_cast<int>(e);
+  const auto min_node = [&T](int e) { return T.row(e).minCoeff(); };
+  std::stable_sort(block_elements_.begin(), block_elements_.end(),
+                   [&](int a, int b) { return min_node(a) < min_node(b); });
+  const std::size_t num_blocks = (num_tets + kBlockTets - 1) / kBlockTets;
+  block_begin_.resize(num_blocks + 1);
+  for (std::size_t b = 0; b <= num_blocks; ++b)
+    block_begin_[b] = static_cast<int>(std::min(b * kBlockTets, num_tets));
+
+  std::vector<std::vector<int>> blocks_of_node(static_cast<std::size_t>(num_nodes));
+  for (std::size_t b = 0; b < num_blocks; ++b)
+    for (int e : block(static_cast<int>(b)))
+      for (int a = 0; a < 4; ++a) {
+        auto& list = blocks_of_node[static_cast<std::size_t>(T(e, a))];
+        if (list.empty() || list.back() != static_cast<int>(b)) list.push_back(static_cast<int>(b));
       }
-    }
+  std::vector<int> colour(num_blocks, -1);
+  std::vector<std::size_t> taken_by;  // taken_by[c] == b: colour c is used by a neighbour of block b
+  for (std::size_t b = 0; b < num_blocks; ++b) {
+    for (int e : block(static_cast<int>(b)))
+      for (int a = 0; a < 4; ++a)
+        for (int other : blocks_of_node[static_cast<std::size_t>(T(e, a))]) {
+          const int c = colour[static_cast<std::size_t>(other)];
+          if (c >= 0) taken_by[static_cast<std::size_t>(c)] = b;
+        }
     std::size_t c = 0;
-    while (c < taken_by.size() && taken_by[c] == e) ++c;
+    while (c < taken_by.size() && taken_by[c] == b) ++c;
     if (c == taken_by.size()) {
-      taken_by.push_back(-1);
+      taken_by.push_back(num_blocks);
       colours_.emplace_back();
     }
-    colour[static_cast<std::size_t>(e)] = static_cast<int>(c);
-    colours_[c].push_back(static_cast<int>(e));
+    colour[b] = static_cast<int>(c);
+    colours_[c].push_back(static_cast<int>(b));
   }
+}
+
+void BlockPattern::zero_values(SparseMatrix& M) const {
+  double* values = M.valuePtr();
+  const Index nnz = M.nonZeros();
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < nnz; ++i) values[i] = 0.0;
 }
 
 void BlockPattern::add_element(int e, const Eigen::Matrix<double, 12, 12>& K, SparseMatrix& M) const {

@@ -4,6 +4,7 @@
 /// computed once, with the scatter map that lets each step refill the values in place, in parallel.
 
 #include <array>
+#include <span>
 #include <vector>
 
 #include "core/types.hpp"
@@ -30,27 +31,50 @@ class BlockPattern {
   }
 
   /// Fills `M`'s values with Σₑ element_matrix(e), each element matrix computed where it is added (no #T
-  /// matrices in memory: on the 16x trunk-cup they were 115 MB written and read back every step). The
-  /// elements run colour by colour, in parallel within a colour, whose elements share no node: no races,
-  /// and the same sums whatever the threads.
+  /// matrices in memory: on the 16x trunk-cup they were 115 MB written and read back every step), by
+  /// for_each_element_by_colour: no races, and the same sums whatever the threads.
   /// @param[in]     element_matrix  e ↦ the 12 × 12 node-major matrix of tet e, called once per tet
   /// @param[in,out] M               values overwritten
   template <class F>
   void assemble_elements(const F& element_matrix, SparseMatrix& M) const {
-    std::fill(M.valuePtr(), M.valuePtr() + M.nonZeros(), 0.0);
+    zero_values(M);
+    for_each_element_by_colour([&](int e) { add_element(e, element_matrix(e), M); });
+  }
+
+  /// Calls visit(e) once for every element: block colour by block colour, the blocks of a colour in
+  /// parallel, each block's elements in order. Blocks of one colour share no node, so calls running at once
+  /// touch disjoint nodes' entries (of M, or of a per-node vector), and the sums do not depend on the
+  /// threads.
+  template <class F>
+  void for_each_element_by_colour(const F& visit) const {
     for (const std::vector<int>& colour : colours_) {
       const auto count = static_cast<Index>(colour.size());
-#pragma omp parallel for schedule(static)
-      for (Index k = 0; k < count; ++k) {
-        const int e = colour[static_cast<std::size_t>(k)];
-        add_element(e, element_matrix(e), M);
-      }
+#pragma omp parallel for schedule(dynamic, 1)
+      for (Index k = 0; k < count; ++k)
+        for (int e : block(colour[static_cast<std::size_t>(k)])) visit(e);
     }
   }
 
-  /// The elements by colour: at least as many colours as the most tets around a node, at most one more than
-  /// the most tets sharing a node with one tet (greedy colouring).
+  /// M's values (M with this pattern) set to zero, in parallel.
+  void zero_values(SparseMatrix& M) const;
+
+  /// M's values += Kₑ at element e's 16 blocks (M with this pattern). Safe to call for elements that share
+  /// no node at the same time (for_each_element_by_colour).
+  void add_element(int e, const Eigen::Matrix<double, 12, 12>& K, SparseMatrix& M) const;
+
+  /// The element blocks by colour (block indices): no two blocks of one colour share a node.
   [[nodiscard]] const std::vector<std::vector<int>>& colours() const { return colours_; }
+  /// Block b's elements: up to kBlockTets consecutive tets in the order of their smallest node, so that a
+  /// block's nodes, and M's columns, lie near one another in memory.
+  [[nodiscard]] std::span<const int> block(int b) const {
+    const auto begin = static_cast<std::size_t>(block_begin_[static_cast<std::size_t>(b)]);
+    const auto end = static_cast<std::size_t>(block_begin_[static_cast<std::size_t>(b) + 1]);
+    return {block_elements_.data() + begin, end - begin};
+  }
+  /// Tets per block. Elements coloured one by one (the earlier way) made every colour a sweep over the whole
+  /// matrix, a few of its entries per cache line: on the 2-core EPYC, BM_AssemblyTrunkGenerated/8 took 19.5
+  /// ms on one thread (bench_fem, 2026-12-22).
+  static constexpr int kBlockTets = 64;
 
   /// Value index of the diagonal entry of DoF d.
   [[nodiscard]] Index diagonal_index(Index dof) const { return diagonal_[static_cast<std::size_t>(dof)]; }
@@ -59,16 +83,16 @@ class BlockPattern {
   [[nodiscard]] std::vector<Index> entries_touching(const std::vector<bool>& dof_mask) const;
 
  private:
-  /// M's values += Kₑ at element e's 16 blocks.
-  void add_element(int e, const Eigen::Matrix<double, 12, 12>& K, SparseMatrix& M) const;
-  void colour_elements(const Eigen::MatrixX4i& T, Index num_nodes);
+  void colour_blocks(const Eigen::MatrixX4i& T, Index num_nodes);
 
   SparseMatrix pattern_;
   std::vector<Index> diagonal_;
   Eigen::MatrixX4i T_;
   std::vector<std::array<int, 16>>
       block_offset_;                       // value index of block (a, b)'s column-0 entries, at 4b + a
-  std::vector<std::vector<int>> colours_;  // elements by colour: within one, no two share a node
+  std::vector<int> block_elements_;        // the elements, block after block
+  std::vector<int> block_begin_;           // block b is block_elements_[block_begin_[b], block_begin_[b + 1])
+  std::vector<std::vector<int>> colours_;  // blocks by colour: within one, no two share a node
 };
 
 }  // namespace softinv

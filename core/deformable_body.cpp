@@ -121,12 +121,11 @@ Eigen::VectorXd DeformableBody::total_force(const Eigen::VectorXd& positions, do
 }
 
 void DeformableBody::assemble(double dt) {
-  const double am = settings_.rayleigh_mass;
-  const double ak = settings_.rayleigh_stiffness;
   elastic_.update_rotations(x);
   force_ = f_ext_ + gravity_force_;
-  elastic_.add_force(x, force_);
-  elastic_.assemble_stiffness(x, settings_.tangent, K_);
+  elastic_.add_force_and_assemble_stiffness(x, settings_.tangent, force_, K_);
+  const double am = settings_.rayleigh_mass;
+  const double ak = settings_.rayleigh_stiffness;
   const Index nnz = K_.nonZeros();
   const double mfac = 1.0 + dt * am;
   const double kfac = dt * (dt + ak);
@@ -137,13 +136,36 @@ void DeformableBody::assemble(double dt) {
   for (Index i = 0; i < nnz; ++i) a[i] = mfac * m[i] + kfac * k[i];
   apply_fixed(A_);
   // b = h (f − h K v − D v) with D v = α_m M v + α_k K v.
-  rhs_ = dt * (force_ - (dt + ak) * (K_ * v) - am * (M_ * v));
+  set_free_motion_rhs(dt);
   project(rhs_);
   for (Index i = 0; i < rhs_.size(); ++i) {
     if (!std::isfinite(rhs_[i])) {
       throw NumericalError("assemble: non-finite force at DoF " + std::to_string(i) + " (node " + std::to_string(i / 3) +
                            ")");
     }
+  }
+}
+
+void DeformableBody::set_free_motion_rhs(double dt) {
+  const double am = settings_.rayleigh_mass;
+  const double kv_factor = dt + settings_.rayleigh_stiffness;
+  if (settings_.tangent == TangentMode::Exact) {  // the consistent tangent is not symmetric
+    rhs_ = dt * (force_ - kv_factor * (K_ * v) - am * (M_ * v));
+    return;
+  }
+  // K and M are symmetric and share one pattern, so row j of (kv_factor K + am M) v is column j's entries
+  // against v: a gather per column, in parallel (Eigen's column-major product scatters, on one thread).
+  const Index n = K_.cols();
+  rhs_.resize(n);
+  const int* outer = K_.outerIndexPtr();
+  const int* inner = K_.innerIndexPtr();
+  const double* k = K_.valuePtr();
+  const double* m = M_.valuePtr();
+#pragma omp parallel for schedule(static)
+  for (Index j = 0; j < n; ++j) {
+    double damped = 0.0;
+    for (int p = outer[j]; p < outer[j + 1]; ++p) damped += (kv_factor * k[p] + am * m[p]) * v[inner[p]];
+    rhs_[j] = dt * (force_[j] - damped);
   }
 }
 

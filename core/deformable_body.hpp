@@ -83,6 +83,8 @@ class DeformableBody {
   Eigen::VectorXd v;  ///< (3#V) velocities, mm/s
 
  private:
+  /// rhs_ = h (force_ − (h + α_k) K v − α_m M v), the free motion's right-hand side before projection.
+  void set_free_motion_rhs(double dt);
   void build_mass();
   void apply_fixed(SparseMatrix& A) const;
 

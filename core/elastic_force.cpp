@@ -79,16 +79,36 @@ double ElasticForce::energy(const Eigen::VectorXd& x) const {
   return energy;
 }
 
+Mat12 ElasticForce::element_stiffness(Index e, const std::array<Vec3, 4>& x_e, const Mat3& R,
+                                      TangentMode mode, const Lame& lame) const {
+  const auto k = static_cast<std::size_t>(e);
+  if (model_ == ElasticModel::Linear) return tet_linear_stiffness(rest_[k], lame);
+  if (mode == TangentMode::Corotated) return tet_corotated_stiffness(rest_[k], R, lame);
+  return tet_exact_stiffness(rest_[k], rest_nodes(e), x_e, R, lame);
+}
+
 void ElasticForce::assemble_stiffness(const Eigen::VectorXd& x, TangentMode mode, SparseMatrix& K) {
   pattern_.assemble_elements(
       [&](Index e) -> Mat12 {
-        const auto k = static_cast<std::size_t>(e);
-        const Lame lame = lame_from_young_poisson(young_[e], poisson_[e]);
-        if (model_ == ElasticModel::Linear) return tet_linear_stiffness(rest_[k], lame);
-        if (mode == TangentMode::Corotated) return tet_corotated_stiffness(rest_[k], rotation(e), lame);
-        return tet_exact_stiffness(rest_[k], rest_nodes(e), current_nodes(e, x), rotation(e), lame);
+        return element_stiffness(e, current_nodes(e, x), rotation(e), mode,
+                                 lame_from_young_poisson(young_[e], poisson_[e]));
       },
       K);
+}
+
+void ElasticForce::add_force_and_assemble_stiffness(const Eigen::VectorXd& x, TangentMode mode,
+                                                    Eigen::VectorXd& f, SparseMatrix& K) const {
+  pattern_.zero_values(K);
+  pattern_.for_each_element_by_colour([&](int e) {
+    const auto k = static_cast<std::size_t>(e);
+    const std::array<Vec3, 4> x_e = current_nodes(e, x);
+    const Mat3 R = rotation(e);
+    const Lame lame = lame_from_young_poisson(young_[e], poisson_[e]);
+    Vec12 fe;
+    tet_force(rest_[k], rest_nodes(e), x_e, R, lame, fe);
+    for (int i = 0; i < 4; ++i) f.segment<3>(3 * mesh_.T(e, i)) += fe.segment<3>(3 * i);
+    pattern_.add_element(e, element_stiffness(e, x_e, R, mode, lame), K);
+  });
 }
 
 void ElasticForce::add_region_force_per_unit_young(int region, const Eigen::VectorXd& x, Eigen::VectorXd& f) const {

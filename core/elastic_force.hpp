@@ -46,6 +46,14 @@ class ElasticForce {
   /// Fills K's values (K must have pattern().zero_matrix()'s pattern) with −∂f/∂x at x.
   void assemble_stiffness(const Eigen::VectorXd& x, TangentMode mode, SparseMatrix& K);
 
+  /// add_force and assemble_stiffness in one parallel pass over the elements (colour by colour: each tet's
+  /// nodes are read once, and the force is summed in parallel too), without the energy.
+  /// @param[in]     x  (3#V) positions, mm (the rotations of the last update_rotations)
+  /// @param[in,out] f  (3#V) += the internal force at x, mN
+  /// @param[out]    K  values overwritten with −∂f/∂x (pattern().zero_matrix()'s pattern), mN/mm
+  void add_force_and_assemble_stiffness(const Eigen::VectorXd& x, TangentMode mode, Eigen::VectorXd& f,
+                                        SparseMatrix& K) const;
+
   /// f += the force of the tets of `region` at x with their Young's modulus set to 1 (mN per kPa): the
   /// stiffness actuator's row, since the elastic force is linear in E.
   void add_region_force_per_unit_young(int region, const Eigen::VectorXd& x, Eigen::VectorXd& f) const;
@@ -69,6 +77,9 @@ class ElasticForce {
  private:
   [[nodiscard]] std::array<Vec3, 4> rest_nodes(Index e) const;
   [[nodiscard]] std::array<Vec3, 4> current_nodes(Index e, const Eigen::VectorXd& x) const;
+  /// Tet e's 12 × 12 stiffness at x under `mode`, with its rotation R.
+  [[nodiscard]] Mat12 element_stiffness(Index e, const std::array<Vec3, 4>& x_e, const Mat3& R,
+                                        TangentMode mode, const Lame& lame) const;
 
   TetMesh mesh_;
   ElasticModel model_;

@@ -2,6 +2,7 @@
 /// BlockPattern's coloured element-by-element assembly against a plain sequential triplet sum.
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <random>
 #include <set>
@@ -28,18 +29,26 @@ TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
   ASSERT_GT(mesh.num_tets(), 500);
   const BlockPattern pattern(mesh.T, mesh.num_nodes());
 
-  // Colours: every tet in one, and no two tets of one colour share a node (the parallel adds' race freedom).
-  std::vector<int> colour_of(static_cast<std::size_t>(mesh.num_tets()), -1);
+  // Blocks: every tet in exactly one; colours: no two blocks of one colour share a node (the parallel
+  // adds' race freedom; a block's own tets run in order on one thread).
+  std::vector<int> block_of(static_cast<std::size_t>(mesh.num_tets()), -1);
   for (std::size_t c = 0; c < pattern.colours().size(); ++c) {
-    std::set<int> nodes;
-    for (int e : pattern.colours()[c]) {
-      EXPECT_EQ(colour_of[static_cast<std::size_t>(e)], -1) << "tet " << e << " in two colours";
-      colour_of[static_cast<std::size_t>(e)] = static_cast<int>(c);
-      for (int a = 0; a < 4; ++a)
-        EXPECT_TRUE(nodes.insert(mesh.T(e, a)).second) << "colour " << c << ", tet " << e;
+    std::vector<int> owner(static_cast<std::size_t>(mesh.num_nodes()), -1);  // the colour's block at a node
+    for (int b : pattern.colours()[c]) {
+      EXPECT_LE(pattern.block(b).size(), static_cast<std::size_t>(BlockPattern::kBlockTets));
+      for (int e : pattern.block(b)) {
+        EXPECT_EQ(block_of[static_cast<std::size_t>(e)], -1) << "tet " << e << " in two blocks";
+        block_of[static_cast<std::size_t>(e)] = b;
+        for (int a = 0; a < 4; ++a) {
+          int& o = owner[static_cast<std::size_t>(mesh.T(e, a))];
+          EXPECT_TRUE(o == -1 || o == b)
+              << "colour " << c << ": blocks " << o << " and " << b << " share node " << mesh.T(e, a);
+          o = b;
+        }
+      }
     }
   }
-  for (int c : colour_of) EXPECT_GE(c, 0);
+  for (int b : block_of) EXPECT_GE(b, 0);
   EXPECT_GT(pattern.colours().size(), 1U);
 
   std::vector<int> seen(static_cast<std::size_t>(mesh.num_tets()), 0);
@@ -69,9 +78,15 @@ TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
   for (int s : seen) EXPECT_EQ(s, 1);  // each element matrix asked for once
   EXPECT_LT((Eigen::MatrixXd(M) - Eigen::MatrixXd(expected)).lpNorm<Eigen::Infinity>(), kSumTol);
 
-  // Refilling overwrites: a second assembly of the same matrices gives the same values.
+  // Refilling overwrites: a second assembly of the same matrices gives the same values, and so does one on a
+  // single thread (each entry's sum runs colour by colour, block by block, whatever the threads).
   const SparseMatrix first = M;
   pattern.assemble(Ke, M);
+  EXPECT_EQ((Eigen::MatrixXd(M) - Eigen::MatrixXd(first)).norm(), 0.0);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  pattern.assemble(Ke, M);
+  omp_set_num_threads(threads);
   EXPECT_EQ((Eigen::MatrixXd(M) - Eigen::MatrixXd(first)).norm(), 0.0);
 }
 
