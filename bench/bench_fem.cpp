@@ -1,7 +1,7 @@
 /// @file bench_fem.cpp
 /// FEM assembly per step (rotations, forces, stiffness, A = (1 + h α_m) M + h (h + α_k) K, right-hand side):
-/// the shared trunk mesh (skipped where absent) and generated trunks at 1, 2, 4, 8 × its DoFs.
-/// Run: build-bench/bench/bench_fem --benchmark_format=json
+/// the shared trunk mesh (skipped where absent) and generated trunks at 1-32 × its DoFs; counters: DoFs,
+/// tets, block colours and blocks. Run: build-bench/bench/bench_fem --benchmark_format=json
 
 #include <benchmark/benchmark.h>
 
@@ -32,6 +32,11 @@ void run_assembly(benchmark::State& state, const TetMesh& mesh) {
   }
   state.counters["dofs"] = static_cast<double>(body.num_dofs());
   state.counters["tets"] = static_cast<double>(mesh.num_tets());
+  const BlockPattern& pattern = body.elastic().pattern();
+  state.counters["colours"] = static_cast<double>(pattern.colours().size());
+  std::size_t blocks = 0;
+  for (const auto& colour : pattern.colours()) blocks += colour.size();
+  state.counters["blocks"] = static_cast<double>(blocks);
 }
 
 void BM_AssemblyTrunkReference(benchmark::State& state) {
@@ -48,7 +53,14 @@ void BM_AssemblyTrunkGenerated(benchmark::State& state) {
   const SizedMesh m = generate_mesh_scaled(TrunkParams{}, static_cast<double>(state.range(0)));
   run_assembly(state, m.mesh);
 }
-BENCHMARK(BM_AssemblyTrunkGenerated)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AssemblyTrunkGenerated)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(32)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,10 +1,68 @@
 #include "core/block_pattern.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <utility>
 
 namespace softinv {
 
+namespace {
+
+/// The tets in the order of their smallest node.
+std::vector<int> order_by_smallest_node(const Eigen::MatrixX4i& T) {
+  std::vector<int> order(static_cast<std::size_t>(T.rows()));
+  for (std::size_t e = 0; e < order.size(); ++e) order[e] = static_cast<int>(e);
+  std::stable_sort(order.begin(), order.end(),
+                   [&T](int a, int b) { return T.row(a).minCoeff() < T.row(b).minCoeff(); });
+  return order;
+}
+
+/// Spreads the low 21 bits of v to every third bit.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+/// The tets in the Morton (Z-curve) order of their centroids on a 2²¹ grid over the bounding box.
+std::vector<int> order_by_morton(const Eigen::MatrixX4i& T, const Eigen::MatrixX3d& V) {
+  const Eigen::RowVector3d lo = V.colwise().minCoeff();
+  const double extent = std::max((V.colwise().maxCoeff() - lo).maxCoeff(), 1e-300);
+  const double scale = static_cast<double>((1 << 21) - 1) / extent;
+  std::vector<std::uint64_t> key(static_cast<std::size_t>(T.rows()));
+  for (Index e = 0; e < T.rows(); ++e) {
+    Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+    for (int a = 0; a < 4; ++a) c += V.row(T(e, a));
+    const Eigen::RowVector3d g = (0.25 * c - lo) * scale;
+    key[static_cast<std::size_t>(e)] = spread_bits(static_cast<std::uint64_t>(g.x())) |
+                                       spread_bits(static_cast<std::uint64_t>(g.y())) << 1 |
+                                       spread_bits(static_cast<std::uint64_t>(g.z())) << 2;
+  }
+  std::vector<int> order(key.size());
+  for (std::size_t e = 0; e < order.size(); ++e) order[e] = static_cast<int>(e);
+  std::stable_sort(order.begin(), order.end(), [&key](int a, int b) {
+    return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)];
+  });
+  return order;
+}
+
+}  // namespace
+
 BlockPattern::BlockPattern(const Eigen::MatrixX4i& T, Index num_nodes) {
+  build(T, num_nodes);
+  colour_blocks(T, num_nodes, order_by_smallest_node(T));
+}
+
+BlockPattern::BlockPattern(const Eigen::MatrixX4i& T, const Eigen::MatrixX3d& V) {
+  build(T, V.rows());
+  colour_blocks(T, V.rows(), order_by_morton(T, V));
+}
+
+void BlockPattern::build(const Eigen::MatrixX4i& T, Index num_nodes) {
   // Node adjacency, sorted and unique per node.
   std::vector<std::vector<int>> adj(static_cast<std::size_t>(num_nodes));
   for (Index e = 0; e < T.rows(); ++e) {
@@ -54,18 +112,13 @@ BlockPattern::BlockPattern(const Eigen::MatrixX4i& T, Index num_nodes) {
       }
     }
   }
-  colour_blocks(T, num_nodes);
 }
 
-/// Blocks of kBlockTets tets in the order of their smallest node, then a greedy colouring of the blocks in
-/// that order: each takes the smallest colour that no block sharing one of its nodes has.
-void BlockPattern::colour_blocks(const Eigen::MatrixX4i& T, Index num_nodes) {
+/// Blocks of kBlockTets consecutive tets of `order`, then a greedy colouring of the blocks in that order:
+/// each takes the smallest colour that no block sharing one of its nodes has.
+void BlockPattern::colour_blocks(const Eigen::MatrixX4i& T, Index num_nodes, std::vector<int> order) {
   const auto num_tets = static_cast<std::size_t>(T.rows());
-  block_elements_.resize(num_tets);
-  for (std::size_t e = 0; e < num_tets; ++e) block_elements_[e] = static_cast<int>(e);
-  const auto min_node = [&T](int e) { return T.row(e).minCoeff(); };
-  std::stable_sort(block_elements_.begin(), block_elements_.end(),
-                   [&](int a, int b) { return min_node(a) < min_node(b); });
+  block_elements_ = std::move(order);
   const std::size_t num_blocks = (num_tets + kBlockTets - 1) / kBlockTets;
   block_begin_.resize(num_blocks + 1);
   for (std::size_t b = 0; b <= num_blocks; ++b)

@@ -17,6 +17,10 @@ class BlockPattern {
   /// @param[in] T          (#T × 4) tetrahedra
   /// @param[in] num_nodes  #V
   BlockPattern(const Eigen::MatrixX4i& T, Index num_nodes);
+  /// The same, with the element blocks taken in the Morton order of the tets' centroids, so that a block is
+  /// a compact piece of the body whatever the node numbering (fewer colours, more blocks a colour).
+  /// @param[in] V  (#V × 3) node positions, mm
+  BlockPattern(const Eigen::MatrixX4i& T, const Eigen::MatrixX3d& V);
 
   /// A matrix with this pattern and zero values.
   [[nodiscard]] const SparseMatrix& zero_matrix() const { return pattern_; }
@@ -64,8 +68,8 @@ class BlockPattern {
 
   /// The element blocks by colour (block indices): no two blocks of one colour share a node.
   [[nodiscard]] const std::vector<std::vector<int>>& colours() const { return colours_; }
-  /// Block b's elements: up to kBlockTets consecutive tets in the order of their smallest node, so that a
-  /// block's nodes, and M's columns, lie near one another in memory.
+  /// Block b's elements: up to kBlockTets consecutive tets in the Morton order of their centroids (or, built
+  /// without positions, of their smallest node), so that a block's nodes lie near one another.
   [[nodiscard]] std::span<const int> block(int b) const {
     const auto begin = static_cast<std::size_t>(block_begin_[static_cast<std::size_t>(b)]);
     const auto end = static_cast<std::size_t>(block_begin_[static_cast<std::size_t>(b) + 1]);
@@ -83,7 +87,9 @@ class BlockPattern {
   [[nodiscard]] std::vector<Index> entries_touching(const std::vector<bool>& dof_mask) const;
 
  private:
-  void colour_blocks(const Eigen::MatrixX4i& T, Index num_nodes);
+  /// Builds the pattern; the blocks are then made from `order` (every tet once) by colour_blocks.
+  void build(const Eigen::MatrixX4i& T, Index num_nodes);
+  void colour_blocks(const Eigen::MatrixX4i& T, Index num_nodes, std::vector<int> order);
 
   SparseMatrix pattern_;
   std::vector<Index> diagonal_;

@@ -9,7 +9,7 @@ namespace softinv {
 
 ElasticForce::ElasticForce(const TetMesh& mesh, ElasticModel model, const Eigen::VectorXd& young,
                            const Eigen::VectorXd& poisson)
-    : mesh_(mesh), model_(model), young_(young), poisson_(poisson), pattern_(mesh.T, mesh.num_nodes()) {
+    : mesh_(mesh), model_(model), young_(young), poisson_(poisson), pattern_(mesh.T, mesh.V) {
   const Index nt = mesh.num_tets();
   if (young.size() != nt || poisson.size() != nt) {
     throw InvalidArgument("ElasticForce: expected " + std::to_string(nt) + " Young's moduli and Poisson ratios, got " +

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 
@@ -20,15 +21,8 @@ using Mat12 = Eigen::Matrix<double, 12, 12>;
 // reference's: a few eps relative to the largest entry (the random entries are in [−1, 1]).
 constexpr double kSumTol = 1e-13;
 
-TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
-  BoxParams p;
-  p.lx = 40.0;
-  p.ly = 12.0;
-  p.lz = 10.0;
-  const TetMesh mesh = generate_box(p, 2.5);
-  ASSERT_GT(mesh.num_tets(), 500);
-  const BlockPattern pattern(mesh.T, mesh.num_nodes());
-
+/// The pattern's blocks are race-free by colour, and its assembly is the triplet sum, the same on one thread.
+void expect_coloured_assembly_is_the_triplet_sum(const TetMesh& mesh, const BlockPattern& pattern) {
   // Blocks: every tet in exactly one; colours: no two blocks of one colour share a node (the parallel
   // adds' race freedom; a block's own tets run in order on one thread).
   std::vector<int> block_of(static_cast<std::size_t>(mesh.num_tets()), -1);
@@ -88,6 +82,39 @@ TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
   pattern.assemble(Ke, M);
   omp_set_num_threads(threads);
   EXPECT_EQ((Eigen::MatrixXd(M) - Eigen::MatrixXd(first)).norm(), 0.0);
+}
+
+TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
+  BoxParams p;
+  p.lx = 40.0;
+  p.ly = 12.0;
+  p.lz = 10.0;
+  const TetMesh mesh = generate_box(p, 2.5);
+  ASSERT_GT(mesh.num_tets(), 500);
+  SCOPED_TRACE("blocks in the order of the tets' smallest node");
+  expect_coloured_assembly_is_the_triplet_sum(mesh, BlockPattern(mesh.T, mesh.num_nodes()));
+}
+
+/// Blocks in the Morton order of the tets' centroids, on a mesh whose nodes are numbered at random (as far
+/// from spatial as it gets): still race-free and exact, and with fewer colours than the smallest-node
+/// order, whose blocks are then scattered over the body.
+TEST(BlockPattern, MortonBlocksAreRaceFreeWhateverTheNodeNumbering) {
+  BoxParams p;
+  p.lx = 40.0;
+  p.ly = 12.0;
+  p.lz = 10.0;
+  TetMesh mesh = generate_box(p, 2.5);
+  std::vector<int> perm(static_cast<std::size_t>(mesh.num_nodes()));
+  for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = static_cast<int>(i);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937(3));
+  Eigen::MatrixX3d V(mesh.V.rows(), 3);
+  for (Index i = 0; i < mesh.num_nodes(); ++i) V.row(perm[static_cast<std::size_t>(i)]) = mesh.V.row(i);
+  for (Index e = 0; e < mesh.num_tets(); ++e)
+    for (int a = 0; a < 4; ++a) mesh.T(e, a) = perm[static_cast<std::size_t>(mesh.T(e, a))];
+  mesh.V = V;
+  const BlockPattern morton(mesh.T, mesh.V);
+  expect_coloured_assembly_is_the_triplet_sum(mesh, morton);
+  EXPECT_LT(morton.colours().size(), BlockPattern(mesh.T, mesh.num_nodes()).colours().size());
 }
 
 }  // namespace
