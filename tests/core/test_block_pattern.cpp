@@ -21,6 +21,15 @@ using Mat12 = Eigen::Matrix<double, 12, 12>;
 // reference's: a few eps relative to the largest entry (the random entries are in [−1, 1]).
 constexpr double kSumTol = 1e-13;
 
+/// A 40 × 12 × 10 mm box of edge 2.5 mm (several hundred tets, many blocks).
+TetMesh test_box() {
+  BoxParams p;
+  p.lx = 40.0;
+  p.ly = 12.0;
+  p.lz = 10.0;
+  return generate_box(p, 2.5);
+}
+
 /// The pattern's blocks are race-free by colour, and its assembly is the triplet sum, the same on one thread.
 void expect_coloured_assembly_is_the_triplet_sum(const TetMesh& mesh, const BlockPattern& pattern) {
   // Blocks: every tet in exactly one; colours: no two blocks of one colour share a node (the parallel
@@ -85,11 +94,7 @@ void expect_coloured_assembly_is_the_triplet_sum(const TetMesh& mesh, const Bloc
 }
 
 TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
-  BoxParams p;
-  p.lx = 40.0;
-  p.ly = 12.0;
-  p.lz = 10.0;
-  const TetMesh mesh = generate_box(p, 2.5);
+  const TetMesh mesh = test_box();
   ASSERT_GT(mesh.num_tets(), 500);
   SCOPED_TRACE("blocks in the order of the tets' smallest node");
   expect_coloured_assembly_is_the_triplet_sum(mesh, BlockPattern(mesh.T, mesh.num_nodes()));
@@ -99,11 +104,7 @@ TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
 /// from spatial as it gets): still race-free and exact, and with fewer colours than the smallest-node
 /// order, whose blocks are then scattered over the body.
 TEST(BlockPattern, MortonBlocksAreRaceFreeWhateverTheNodeNumbering) {
-  BoxParams p;
-  p.lx = 40.0;
-  p.ly = 12.0;
-  p.lz = 10.0;
-  TetMesh mesh = generate_box(p, 2.5);
+  TetMesh mesh = test_box();
   std::vector<int> perm(static_cast<std::size_t>(mesh.num_nodes()));
   for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = static_cast<int>(i);
   std::shuffle(perm.begin(), perm.end(), std::mt19937(3));
