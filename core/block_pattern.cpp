@@ -8,15 +8,6 @@ namespace softinv {
 
 namespace {
 
-/// The tets in the order of their smallest node.
-std::vector<int> order_by_smallest_node(const Eigen::MatrixX4i& T) {
-  std::vector<int> order(static_cast<std::size_t>(T.rows()));
-  for (std::size_t e = 0; e < order.size(); ++e) order[e] = static_cast<int>(e);
-  std::stable_sort(order.begin(), order.end(),
-                   [&T](int a, int b) { return T.row(a).minCoeff() < T.row(b).minCoeff(); });
-  return order;
-}
-
 /// Spreads the low 21 bits of v to every third bit.
 std::uint64_t spread_bits(std::uint64_t v) {
   v &= 0x1fffff;
@@ -51,11 +42,6 @@ std::vector<int> order_by_morton(const Eigen::MatrixX4i& T, const Eigen::MatrixX
 }
 
 }  // namespace
-
-BlockPattern::BlockPattern(const Eigen::MatrixX4i& T, Index num_nodes) {
-  build(T, num_nodes);
-  colour_blocks(T, num_nodes, order_by_smallest_node(T));
-}
 
 BlockPattern::BlockPattern(const Eigen::MatrixX4i& T, const Eigen::MatrixX3d& V) {
   build(T, V.rows());

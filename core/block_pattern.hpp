@@ -14,11 +14,10 @@ namespace softinv {
 /// CSC pattern (both triangles) of the node-adjacency of a tet mesh, and where each element block goes.
 class BlockPattern {
  public:
-  /// @param[in] T          (#T × 4) tetrahedra
-  /// @param[in] num_nodes  #V
-  BlockPattern(const Eigen::MatrixX4i& T, Index num_nodes);
-  /// The same, with the element blocks taken in the Morton order of the tets' centroids, so that a block is
-  /// a compact piece of the body whatever the node numbering (fewer colours, more blocks a colour).
+  /// The element blocks are taken in the Morton order of the tets' centroids, so that a block is a compact
+  /// piece of the body whatever the node numbering (gmsh's is not spatial: blocks in the order of the tets'
+  /// smallest node gave the 32x trunk 73 colours, these 16).
+  /// @param[in] T  (#T × 4) tetrahedra
   /// @param[in] V  (#V × 3) node positions, mm
   BlockPattern(const Eigen::MatrixX4i& T, const Eigen::MatrixX3d& V);
 
@@ -68,8 +67,8 @@ class BlockPattern {
 
   /// The element blocks by colour (block indices): no two blocks of one colour share a node.
   [[nodiscard]] const std::vector<std::vector<int>>& colours() const { return colours_; }
-  /// Block b's elements: up to kBlockTets consecutive tets in the Morton order of their centroids (or, built
-  /// without positions, of their smallest node), so that a block's nodes lie near one another.
+  /// Block b's elements: up to kBlockTets consecutive tets in the Morton order of their centroids, so that a
+  /// block's nodes lie near one another.
   [[nodiscard]] std::span<const int> block(int b) const {
     const auto begin = static_cast<std::size_t>(block_begin_[static_cast<std::size_t>(b)]);
     const auto end = static_cast<std::size_t>(block_begin_[static_cast<std::size_t>(b) + 1]);

@@ -96,15 +96,15 @@ void expect_coloured_assembly_is_the_triplet_sum(const TetMesh& mesh, const Bloc
 TEST(BlockPattern, ColouredAssemblyIsTheTripletSum) {
   const TetMesh mesh = test_box();
   ASSERT_GT(mesh.num_tets(), 500);
-  SCOPED_TRACE("blocks in the order of the tets' smallest node");
-  expect_coloured_assembly_is_the_triplet_sum(mesh, BlockPattern(mesh.T, mesh.num_nodes()));
+  expect_coloured_assembly_is_the_triplet_sum(mesh, BlockPattern(mesh.T, mesh.V));
 }
 
-/// Blocks in the Morton order of the tets' centroids, on a mesh whose nodes are numbered at random (as far
-/// from spatial as it gets): still race-free and exact, and with fewer colours than the smallest-node
-/// order, whose blocks are then scattered over the body.
+/// The same mesh with its nodes numbered at random (as far from spatial as it gets): the blocks, in the
+/// Morton order of the tets' centroids, and their colours are the same as with the box's own numbering,
+/// and the assembly is still race-free and exact.
 TEST(BlockPattern, MortonBlocksAreRaceFreeWhateverTheNodeNumbering) {
   TetMesh mesh = test_box();
+  const BlockPattern original(mesh.T, mesh.V);
   std::vector<int> perm(static_cast<std::size_t>(mesh.num_nodes()));
   for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = static_cast<int>(i);
   std::shuffle(perm.begin(), perm.end(), std::mt19937(3));
@@ -113,9 +113,15 @@ TEST(BlockPattern, MortonBlocksAreRaceFreeWhateverTheNodeNumbering) {
   for (Index e = 0; e < mesh.num_tets(); ++e)
     for (int a = 0; a < 4; ++a) mesh.T(e, a) = perm[static_cast<std::size_t>(mesh.T(e, a))];
   mesh.V = V;
-  const BlockPattern morton(mesh.T, mesh.V);
-  expect_coloured_assembly_is_the_triplet_sum(mesh, morton);
-  EXPECT_LT(morton.colours().size(), BlockPattern(mesh.T, mesh.num_nodes()).colours().size());
+  const BlockPattern renumbered(mesh.T, mesh.V);
+  expect_coloured_assembly_is_the_triplet_sum(mesh, renumbered);
+  EXPECT_EQ(renumbered.colours(), original.colours());
+  std::size_t blocks = 0;
+  for (const auto& colour : original.colours()) blocks += colour.size();
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const auto got = renumbered.block(static_cast<int>(b)), expected = original.block(static_cast<int>(b));
+    EXPECT_TRUE(std::equal(got.begin(), got.end(), expected.begin(), expected.end())) << "block " << b;
+  }
 }
 
 }  // namespace
