@@ -27,6 +27,7 @@ struct RunCommandOptions {
   double slope = 10.0;
   double contact_spacing = -1.0;
   double contact_energy_weight = 0.0;
+  double friction = 0.0;
   std::string out = "run-out";
   int dump_qpcc = -1;
   int frame_every = 1;
@@ -78,6 +79,7 @@ void run_command(const RunCommandOptions& o) {
   auto robot = robots::make_robot(robots::parse_robot_kind(o.robot), ro);
   if (o.dt > 0.0) robot->scene().dt = o.dt;
   robot->scene().control.contact_energy_weight = o.contact_energy_weight;
+  if (o.friction > 0.0) robot->scene().control.friction_coefficient = o.friction;
   robots::RunOptions run;
   run.backend = parse_backend_kind(o.backend);
   run.solver = o.solver;
@@ -117,6 +119,11 @@ void add_run_command(CLI::App& app) {
          "--contact-energy-weight", o->contact_energy_weight,
          "QPCC variant: ε_c of a contact-work term ½ ε_c λcᵀ Wcc λc, scaled like ε (0: the paper's QPCC)")
       ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  cmd->add_option("--friction", o->friction,
+                  "QPCC variant: Coulomb friction μ of every contact, sticking within the friction pyramid or "
+                  "sliding (0: the paper's sticking-or-inactive contacts)")
+      ->check(CLI::Range(0.0, 1e3))
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--dump-qpcc", o->dump_qpcc, "write the QPCC of this step (softinv-qpcc-1)");

@@ -51,6 +51,9 @@ struct ControlSettings {
   bool scale_energy_weight = true;       ///< ε ← ε ‖Q‖∞ / ‖Waa‖∞, as the reference implementation
   double contact_energy_weight = 0.0;    ///< ε_c of the contact-work variant (qpcc::Problem); 0: the paper's
   std::optional<double> min_total_normal_force;  ///< Σ λn ≥ this, mN
+  /// Coulomb friction μ of every contact (the QPCC's friction variant, qpcc::Problem): sticking within the
+  /// friction pyramid or sliding along the free slip. None: the paper's sticking-or-inactive contacts.
+  std::optional<double> friction_coefficient;
 };
 
 /// At which positions the collision models look for contacts. The contact rows (gaps, δ_free) are always

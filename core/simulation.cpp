@@ -285,6 +285,7 @@ void Simulation::fill_problem(StepRecord& r) {
   problem_.scale_energy_weight = scene_.control.scale_energy_weight;
   problem_.contact_energy_weight = scene_.control.contact_energy_weight;
   problem_.min_total_normal_force = contacts_.empty() ? std::nullopt : scene_.control.min_total_normal_force;
+  problem_.friction_coefficient = scene_.control.friction_coefficient;
 }
 
 void Simulation::qpcc_phase(StepRecord& r) {
@@ -415,8 +416,8 @@ void Simulation::record_phase(StepRecord& r) {
     r.effector_targets.push_back(e.target());
   }
   for (std::size_t c = 0; c < applied_->sticking.size(); ++c) {
-    if (applied_->sticking[c]) {
-      ++r.sticking;
+    if (applied_->sticking[c] != qpcc::kInactive) {
+      ++(applied_->sticking[c] == qpcc::kSliding ? r.sliding : r.sticking);
       r.normal_force_sum += applied_->lambda[problem_.n_actuators + 3 * static_cast<Index>(c)];
     }
   }

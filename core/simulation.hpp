@@ -54,6 +54,7 @@ struct StepRecord {
   PhaseTimes ms;
   Index contacts = 0;         ///< detected contacts
   Index sticking = 0;         ///< sticking contacts in the solution
+  Index sliding = 0;          ///< sliding contacts in the solution (ControlSettings::friction_coefficient only)
   Index constraint_rows = 0;  ///< m
   qpcc::Status status = qpcc::Status::solved;  ///< the QPCC's status (before any fallback)
   CorrectionSource correction = CorrectionSource::qpcc;  ///< where the applied λ came from
@@ -64,7 +65,7 @@ struct StepRecord {
   Eigen::VectorXd actuator_values; ///< (na) δa after the step (cable shortening mm, volume growth mm³, E, position)
   std::vector<Vec3> effector_positions;  ///< after the step, mm
   std::vector<Vec3> effector_targets;    ///< the targets of the step, mm
-  double normal_force_sum = 0.0;         ///< Σ λn, mN
+  double normal_force_sum = 0.0;         ///< Σ λn over sticking and sliding contacts, mN
   std::vector<qpcc::ReleaseEvent> releases;
   /// Actuators whose course limit was relaxed this step (outside it by more than a step's change:
   /// displacement_bounds()), the paper's notice to the user (Sec. III-C)

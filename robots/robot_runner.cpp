@@ -75,7 +75,7 @@ class TrajectoryWriter {
     for (std::size_t a = 0; a < robot.scene().actuators.size(); ++a) out_ << ",lambda" << a << ",delta" << a;
     out_ << ",contacts,sticking,normal_force_sum,qpcc_status,pivots";
     for (const auto& p : kPhases) out_ << ',' << p << "_ms";
-    out_ << ",correction_source,fallback_status\n";
+    out_ << ",correction_source,fallback_status,sliding\n";
     out_.precision(10);
   }
   void write(const StepRecord& r) {
@@ -89,7 +89,8 @@ class TrajectoryWriter {
          << r.pivots;
     for (double t : phase_values(r.ms)) out_ << ',' << t;
     out_ << ',' << to_string(r.correction) << ','
-         << (r.correction == CorrectionSource::qpcc ? "" : qpcc::to_string(r.fallback_status)) << '\n';
+         << (r.correction == CorrectionSource::qpcc ? "" : qpcc::to_string(r.fallback_status)) << ',' << r.sliding
+         << '\n';
   }
 
  private:
@@ -100,6 +101,7 @@ class TrajectoryWriter {
 struct RunStats {
   std::vector<PhaseStat> phases = std::vector<PhaseStat>(kPhases.size());
   double contacts_sum = 0.0, contacts_max = 0.0, error_sum = 0.0, error_max = 0.0;
+  double sticking_sum = 0.0, sliding_sum = 0.0;
   int steps = 0;
   std::map<std::string, int> status_counts;
   std::map<std::string, int> correction_counts;  ///< where each step's λ came from (CorrectionSource)
@@ -114,6 +116,8 @@ struct RunStats {
     }
     contacts_sum += 3.0 * static_cast<double>(r.contacts);
     contacts_max = std::max(contacts_max, 3.0 * static_cast<double>(r.contacts));
+    sticking_sum += static_cast<double>(r.sticking);
+    sliding_sum += static_cast<double>(r.sliding);
     double err = 0.0;
     for (std::size_t e = 0; e < r.effector_positions.size(); ++e) err += (r.effector_positions[e] - r.effector_targets[e]).norm();
     if (!r.effector_positions.empty()) err /= static_cast<double>(r.effector_positions.size());
@@ -146,6 +150,10 @@ nlohmann::json summarize(const Robot& robot, const std::string& backend, const R
   const double n = std::max(1, s.steps);
   j["contact_variables_mean"] = s.contacts_sum / n;
   j["contact_variables_max"] = s.contacts_max;
+  j["sticking_contacts_mean"] = s.sticking_sum / n;
+  j["sliding_contacts_mean"] = s.sliding_sum / n;
+  const auto& mu = robot.scene().control.friction_coefficient;
+  j["friction_coefficient"] = mu ? nlohmann::json(*mu) : nlohmann::json(nullptr);
   for (std::size_t p = 0; p < kPhases.size(); ++p) {
     j["phase_ms"][kPhases[p]] = s.phases[p].mean / n;
     j["phase_ms_max"][kPhases[p]] = s.phases[p].max;

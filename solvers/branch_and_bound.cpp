@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
+#include "core/errors.hpp"
 #include "solvers/pivoting.hpp"
 #include "solvers/qpcc_piece.hpp"
 
@@ -125,6 +127,11 @@ void run_search(const Problem& p, const Settings& s, Workspace& ws, Result& resu
 void BranchAndBoundSolver::solve(const Problem& problem, const Settings& settings, Workspace& ws,
                                  Result& result) const {
   const auto start = std::chrono::steady_clock::now();
+  if (problem.has_friction()) {
+    throw InvalidArgument("qpcc branch_and_bound: friction_coefficient: expected none (its branching has two modes "
+                          "a contact), got " + std::to_string(*problem.friction_coefficient) +
+                          "; use the pivoting or enumerate solver");
+  }
   Settings seed = settings;
   seed.release_infeasible_displacement = false;
   PivotingSolver().solve(problem, seed, ws, result);  // prepares the pieces; its point seeds the incumbent

@@ -12,13 +12,32 @@
 #include "solvers/qpcc_piece.hpp"
 
 namespace softinv::qpcc {
+namespace {
+
+/// The modes of enumeration step k: a reflected Gray code in base `base` (2, or 3 with friction), so that
+/// consecutive steps differ in one contact by one mode and the warm starts stay close.
+void modes_of(std::uint64_t k, int base, std::vector<std::uint8_t>& modes) {
+  const auto b = static_cast<std::uint64_t>(base);
+  bool reflect = false;
+  std::uint64_t rest = k;
+  std::vector<std::uint64_t> digits(modes.size());
+  for (auto& d : digits) d = rest % b, rest /= b;
+  for (std::size_t i = modes.size(); i-- > 0;) {
+    const std::uint64_t d = reflect ? b - 1 - digits[i] : digits[i];
+    modes[i] = static_cast<std::uint8_t>(d);
+    if (digits[i] % 2 == 1) reflect = !reflect;
+  }
+}
+
+}  // namespace
 
 void EnumerateSolver::solve(const Problem& problem, const Settings& settings, Workspace& ws, Result& result) const {
   const auto start = std::chrono::steady_clock::now();
   const Index nc = problem.n_contacts;
-  if (nc > settings.enumerate_max_contacts || nc > 30) {
+  const int base = problem.n_modes();  // 2, or 3 with friction
+  if (nc > settings.enumerate_max_contacts || nc > (base == 2 ? 30 : 19)) {
     throw InvalidArgument("qpcc enumerate: expected at most " + std::to_string(settings.enumerate_max_contacts) +
-                          " contacts (2^nc QPs), got " + std::to_string(nc));
+                          " contacts (" + std::to_string(base) + "^nc QPs), got " + std::to_string(nc));
   }
   reset_result(result);
   prepare_pieces(problem, ws);
@@ -26,10 +45,10 @@ void EnumerateSolver::solve(const Problem& problem, const Settings& settings, Wo
   std::vector<std::uint8_t> modes(static_cast<std::size_t>(nc)), best_modes;
   double best = std::numeric_limits<double>::infinity();
   qp::Status failure = qp::Status::infeasible;
-  const std::uint64_t count = std::uint64_t{1} << nc;
+  std::uint64_t count = 1;
+  for (Index i = 0; i < nc; ++i) count *= static_cast<std::uint64_t>(base);
   for (std::uint64_t k = 0; k < count; ++k) {
-    const std::uint64_t gray = k ^ (k >> 1);  // neighbours differ in one contact: warm starts stay close
-    for (Index i = 0; i < nc; ++i) modes[static_cast<std::size_t>(i)] = (gray >> i) & 1U;
+    modes_of(k, base, modes);
     set_contact_modes(problem, modes, ws);
     const qp::Status st = solve_piece(problem, settings, ws, result, k > 0, false);
     if (st != qp::Status::solved) {

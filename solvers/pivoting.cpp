@@ -16,30 +16,32 @@
 namespace softinv::qpcc {
 namespace {
 
-/// The contact modes already tried in this solve, each packed 64 contacts to a word, kept flat in the
-/// workspace (no allocation once its capacity is reached); a linear search, over at most the pivot
-/// limit's worth of modes.
+/// The contact modes already tried in this solve, each packed 32 contacts (2 bits each) to a word, kept
+/// flat in the workspace (no allocation once its capacity is reached); a linear search, over at most the
+/// pivot limit's worth of modes.
 class Visited {
  public:
-  Visited(Workspace& ws, std::size_t n_contacts) : keys_(ws.visited_modes), key_(ws.mode_key), words_((n_contacts + 63) / 64) {
+  Visited(Workspace& ws, std::size_t n_contacts)
+      : keys_(ws.visited_modes), key_(ws.mode_key), words_((2 * n_contacts + 63) / 64) {
     keys_.clear();
     key_.assign(words_, 0);
   }
-  /// Whether the modes with contact i flipped (i < 0: no flip) were tried.
-  bool contains(const std::vector<std::uint8_t>& sticking, Index i) { return find(pack(sticking, i)); }
-  /// Records the modes with contact i flipped (i < 0: no flip); false if they were already recorded.
-  bool insert(const std::vector<std::uint8_t>& sticking, Index i) {
-    if (find(pack(sticking, i))) return false;
+  /// Whether the modes with contact i set to `mode` (i < 0: no change) were tried.
+  bool contains(const std::vector<std::uint8_t>& modes, Index i, std::uint8_t mode) { return find(pack(modes, i, mode)); }
+  /// Records the modes with contact i set to `mode` (i < 0: no change); false if already recorded.
+  bool insert(const std::vector<std::uint8_t>& modes, Index i, std::uint8_t mode) {
+    if (find(pack(modes, i, mode))) return false;
     keys_.insert(keys_.end(), key_.begin(), key_.end());
     return true;
   }
+  bool insert(const std::vector<std::uint8_t>& modes) { return insert(modes, -1, 0); }
 
  private:
-  const std::vector<std::uint64_t>& pack(const std::vector<std::uint8_t>& sticking, Index flip) {
+  const std::vector<std::uint64_t>& pack(const std::vector<std::uint8_t>& modes, Index changed, std::uint8_t mode) {
     std::fill(key_.begin(), key_.end(), std::uint64_t{0});
-    for (std::size_t c = 0; c < sticking.size(); ++c) {
-      const bool bit = (sticking[c] != 0) != (static_cast<Index>(c) == flip);
-      if (bit) key_[c / 64] |= std::uint64_t{1} << (c % 64);
+    for (std::size_t c = 0; c < modes.size(); ++c) {
+      const std::uint64_t m = static_cast<Index>(c) == changed ? mode : modes[c];
+      key_[c / 32] |= m << (2 * (c % 32));
     }
     return key_;
   }
@@ -55,11 +57,17 @@ class Visited {
   std::size_t words_;
 };
 
-/// Sets the piece's modes to the current ones with contact i flipped.
-void flip_contact(const Problem& p, Index i, Workspace& ws) {
+/// Sets the piece's modes to the current ones with contact i set to `mode`.
+void set_contact_mode(const Problem& p, Index i, std::uint8_t mode, Workspace& ws) {
   ws.modes = ws.sticking;
-  ws.modes[static_cast<std::size_t>(i)] ^= 1;
+  ws.modes[static_cast<std::size_t>(i)] = mode;
   set_contact_modes(p, ws.modes, ws);
+}
+
+/// Without friction the other mode of contact i; with friction the next of the three (for the repair's
+/// neighbourhood, `k` = 1 or 2 steps round).
+std::uint8_t other_mode(const Problem& p, std::uint8_t mode, int k = 1) {
+  return static_cast<std::uint8_t>((mode + k) % p.n_modes());
 }
 
 /// The fixed actuation of the initialisation (Settings::initial_actuation).
@@ -92,6 +100,17 @@ void start_point(Workspace& ws, bool with_working_set) {
   }
 }
 
+/// With friction: the Gauss-Seidel sticking contacts whose force lies beyond the pyramid's face
+/// λd = −μ λn (the Gauss-Seidel contacts have no cone) start as sliding. Needs ws.slip_direction.
+void slide_beyond_pyramid(const Problem& p, Workspace& ws) {
+  const double mu = *p.friction_coefficient;
+  for (Index i = 0; i < p.n_contacts; ++i) {
+    auto& mode = ws.modes[static_cast<std::size_t>(i)];
+    const double lambda_d = ws.slip_direction.segment<2>(2 * i).dot(ws.lambda_c.segment<2>(3 * i + 1));
+    if (mode == kSticking && lambda_d < -mu * ws.lambda_c[3 * i]) mode = kSliding;
+  }
+}
+
 /// Gauss-Seidel modes and the start point of the first piece (with the previous working set when warm).
 void initialise(const Problem& p, const Settings& s, Workspace& ws, Result& result, bool warm) {
   const Index nc = p.n_contacts;
@@ -101,74 +120,113 @@ void initialise(const Problem& p, const Settings& s, Workspace& ws, Result& resu
   const GaussSeidelStats gs = gauss_seidel_contacts(p, ws.actuation, ws.lambda_c, ws.modes, s.gauss_seidel_sweeps,
                                                     s.gauss_seidel_tolerance, ws.contact_inverse);
   result.gauss_seidel_sweeps += gs.sweeps;
+  if (p.has_friction()) slide_beyond_pyramid(p, ws);
   set_contact_modes(p, ws.modes, ws);
   start_point(ws, warm);
 }
 
-/// Contacts whose bound is active in the working set with a positive dual, by decreasing dual.
+/// The dual of row `row` when it is active at its lower bound (scaled by the row's norm), else 0.
+double lower_row_dual(const Workspace& ws, Index row) {
+  const qp::Result& q = ws.qp_result;
+  return q.row_state[static_cast<std::size_t>(row)] == qp::Active::lower ? q.y[row] * ws.qp.row_norms[row] : 0.0;
+}
+
+/// Mode changes whose bound or row is active in the working set with a positive dual, by decreasing dual:
+/// a sticking or sliding contact with λn = 0 to inactive, an inactive one with δn = 0 to sticking; with
+/// friction, a sticking one on the pyramid's face λd = −μ λn to sliding, a sliding one with δd = 0 to
+/// sticking.
 void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws,
-                        std::vector<std::pair<double, Index>>& candidates) {
-  const Index na = p.n_actuators;
+                        std::vector<Workspace::Candidate>& candidates) {
+  const Index na = p.n_actuators, nc = p.n_contacts;
   const qp::Result& q = ws.qp_result;
   const double scale = ws.qp.g.lpNorm<Eigen::Infinity>() +
                        ws.qp.h_norm * q.x.lpNorm<Eigen::Infinity>();
   const double tol = s.candidate_tolerance * std::max(scale, std::numeric_limits<double>::min());
   candidates.clear();
-  for (Index i = 0; i < p.n_contacts; ++i) {
-    double dual = 0.0;
-    if (ws.sticking[static_cast<std::size_t>(i)]) {
-      const Index col = na + 3 * i;
-      if (q.bound_state[static_cast<std::size_t>(col)] == qp::Active::lower) dual = q.z[col];
-    } else {
-      const Index row = na + 1 + 3 * i;
-      if (q.row_state[static_cast<std::size_t>(row)] == qp::Active::lower) {
-        dual = q.y[row] * ws.qp.row_norms[row];
-      }
+  const auto add = [&](double dual, Index i, std::uint8_t mode) {
+    if (dual > tol) candidates.push_back({dual, i, mode});
+  };
+  for (Index i = 0; i < nc; ++i) {
+    const std::uint8_t mode = ws.sticking[static_cast<std::size_t>(i)];
+    const Index col = na + 3 * i;
+    if (mode == kInactive) {
+      add(lower_row_dual(ws, na + 1 + 3 * i), i, kSticking);
+      continue;
     }
-    if (dual > tol) candidates.emplace_back(dual, i);
+    if (q.bound_state[static_cast<std::size_t>(col)] == qp::Active::lower) add(q.z[col], i, kInactive);
+    if (!p.has_friction()) continue;
+    const Index r = friction_row(na, nc, i);
+    if (mode == kSticking) add(lower_row_dual(ws, r), i, kSliding);
+    else add(lower_row_dual(ws, r + 5), i, kSticking);
   }
-  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.dual > b.dual; });
 }
 
-/// When the total normal force row is violated: the unvisited inactive contact of smallest gap δn.
-/// Uses ws.row_values = C x (most_violated_contact sets it).
-Index closest_inactive_contact(const Problem& p, const Workspace& ws, Visited& visited) {
+/// One contact's change of mode; contact < 0: none.
+struct ModeChange {
+  Index contact = -1;
+  std::uint8_t mode = kInactive;
+};
+
+/// When the total normal force row is violated: the unvisited inactive contact of smallest gap δn, to
+/// sticking. Uses ws.row_values = C x (most_violated_contact sets it).
+ModeChange closest_inactive_contact(const Problem& p, const Workspace& ws, Visited& visited) {
   const Index na = p.n_actuators;
-  if (!(ws.row_values[na] < ws.qp.c_lower[na])) return -1;
-  Index best = -1;
+  if (!(ws.row_values[na] < ws.qp.c_lower[na])) return {};
+  ModeChange best;
   double gap = std::numeric_limits<double>::infinity();
   for (Index i = 0; i < p.n_contacts; ++i) {
-    if (ws.sticking[static_cast<std::size_t>(i)] || visited.contains(ws.sticking, i)) continue;
+    if (ws.sticking[static_cast<std::size_t>(i)] != kInactive || visited.contains(ws.sticking, i, kSticking)) continue;
     const Index row = na + 1 + 3 * i;
     const double g = ws.row_values[row] - ws.qp.c_lower[row];
-    if (g < gap) gap = g, best = i;
+    if (g < gap) gap = g, best = {i, kSticking};
   }
   return best;
 }
 
-/// The contact whose mode is most violated at the least infeasible point of a failed piece: an inactive
-/// one with δn < 0 or a sticking one with δ ≠ 0 or λn < 0; else, if Σ λn is short, the closest inactive
-/// contact; -1 if none.
-Index most_violated_contact(const Problem& p, Workspace& ws, Visited& visited) {
+/// The violation of rows [first, first + count) at x, relative to each row's scale.
+double rows_violation(const Workspace& ws, Index first, Index count, double x_norm) {
+  double v = 0.0;
+  for (Index row = first; row < first + count; ++row) {
+    const double cx = ws.row_values[row];
+    const double scale = ws.qp.row_norms[row] * x_norm;
+    v = std::max(v, std::max({ws.qp.c_lower[row] - cx, cx - ws.qp.c_upper[row], 0.0}) / std::max(scale, 1e-300));
+  }
+  return v;
+}
+
+/// The mode change for contact i from its violations at a failed piece's least infeasible point, and their
+/// size: inactive to sticking; sticking to sliding where its pyramid is violated more than its contact rows
+/// and λn ≥ 0, else to inactive; sliding to sticking where δd ≥ 0 is violated most, else to inactive.
+std::pair<double, std::uint8_t> violation_of(const Problem& p, const Workspace& ws, Index i, double x_norm) {
   const Index na = p.n_actuators;
+  const std::uint8_t mode = ws.sticking[static_cast<std::size_t>(i)];
+  double v = rows_violation(ws, na + 1 + 3 * i, 3, x_norm);
+  if (mode == kInactive) return {v, kSticking};
+  v = std::max(v, -ws.qp_result.x[na + 3 * i] / x_norm);
+  if (!p.has_friction()) return {v, kInactive};
+  const Index r = friction_row(na, p.n_contacts, i);
+  if (mode == kSticking) {
+    const double cone = rows_violation(ws, r, 4, x_norm);
+    return cone > v ? std::pair{cone, kSliding} : std::pair{v, kInactive};
+  }
+  const double slip = rows_violation(ws, r + 5, 1, x_norm);
+  return {std::max({v, slip, rows_violation(ws, r, 5, x_norm)}), slip >= v ? kSticking : kInactive};
+}
+
+/// The contact whose mode is most violated at the least infeasible point of a failed piece (violation_of),
+/// with the change not yet tried; else, if Σ λn is short, the closest inactive contact; none if neither.
+ModeChange most_violated_contact(const Problem& p, Workspace& ws, Visited& visited) {
   const Eigen::VectorXd& x = ws.qp_result.x;
   ws.row_values.noalias() = ws.qp.C * x;  // one column-major product, not a strided dot per row
   const double x_norm = std::max(x.lpNorm<Eigen::Infinity>(), 1e-300);
-  Index best = -1;
+  ModeChange best;
   double worst = 0.0;
   for (Index i = 0; i < p.n_contacts; ++i) {
-    if (visited.contains(ws.sticking, i)) continue;
-    double v = 0.0;
-    for (Index k = 0; k < 3; ++k) {
-      const Index row = na + 1 + 3 * i + k;
-      const double cx = ws.row_values[row];
-      const double scale = ws.qp.row_norms[row] * x_norm;
-      v = std::max(v, std::max({ws.qp.c_lower[row] - cx, cx - ws.qp.c_upper[row], 0.0}) / std::max(scale, 1e-300));
-    }
-    if (ws.sticking[static_cast<std::size_t>(i)]) v = std::max(v, -x[na + 3 * i] / x_norm);
-    if (v > worst) worst = v, best = i;
+    const auto [v, mode] = violation_of(p, ws, i, x_norm);
+    if (v > worst && !visited.contains(ws.sticking, i, mode)) worst = v, best = {i, mode};
   }
-  return best >= 0 ? best : closest_inactive_contact(p, ws, visited);
+  return best.contact >= 0 ? best : closest_inactive_contact(p, ws, visited);
 }
 
 /// The repair's merit of the current piece: 0 if it is feasible, else the largest bound or row violation
@@ -196,22 +254,25 @@ qp::Status repair_modes(const Problem& p, const Settings& s, Workspace& ws, Resu
   if (merit == 0.0) return qp::Status::solved;
   for (int budget = s.max_pivots; budget > 0 && !ws.past_deadline();) {
     ws.kept_modes = ws.sticking;
-    Index best = -1;
+    ModeChange best;
     double best_merit = merit;
     for (Index i = 0; i < nc && budget > 0; ++i) {
-      if (ws.past_deadline()) break;
-      if (!visited.insert(ws.kept_modes, i)) continue;
-      ws.modes = ws.kept_modes;
-      ws.modes[static_cast<std::size_t>(i)] ^= 1;
-      set_contact_modes(p, ws.modes, ws);
-      --budget;
-      const double m = piece_infeasibility(p, s, ws, result);
-      if (m == 0.0) return qp::Status::solved;
-      if (m < best_merit) best_merit = m, best = i;
+      for (int k = 1; k < p.n_modes() && budget > 0; ++k) {
+        if (ws.past_deadline()) break;
+        const std::uint8_t mode = other_mode(p, ws.kept_modes[static_cast<std::size_t>(i)], k);
+        if (!visited.insert(ws.kept_modes, i, mode)) continue;
+        ws.modes = ws.kept_modes;
+        ws.modes[static_cast<std::size_t>(i)] = mode;
+        set_contact_modes(p, ws.modes, ws);
+        --budget;
+        const double m = piece_infeasibility(p, s, ws, result);
+        if (m == 0.0) return qp::Status::solved;
+        if (m < best_merit) best_merit = m, best = {i, mode};
+      }
     }
-    if (best < 0 || ws.timed_out) break;  // a local minimum of the merit (or the budget or the time spent)
+    if (best.contact < 0 || ws.timed_out) break;  // a local minimum of the merit (or the budget or the time spent)
     ws.modes = ws.kept_modes;
-    ws.modes[static_cast<std::size_t>(best)] ^= 1;
+    ws.modes[static_cast<std::size_t>(best.contact)] = best.mode;
     set_contact_modes(p, ws.modes, ws);
     merit = best_merit;
   }
@@ -257,10 +318,10 @@ bool relaxation_infeasible(const Problem& p, const Settings& s, Workspace& ws, R
 qp::Status search_modes(const Problem& p, const Settings& s, Workspace& ws, Result& result, Visited& visited,
                         qp::Status st) {
   for (int k = 0; k < s.max_pivots && st == qp::Status::infeasible && !ws.past_deadline(); ++k) {
-    const Index i = most_violated_contact(p, ws, visited);
-    if (i < 0) break;
-    visited.insert(ws.sticking, i);
-    flip_contact(p, i, ws);
+    const ModeChange change = most_violated_contact(p, ws, visited);
+    if (change.contact < 0) break;
+    visited.insert(ws.sticking, change.contact, change.mode);
+    set_contact_mode(p, change.contact, change.mode, ws);
     st = solve_piece(p, s, ws, result, true, false);
   }
   if (repairable(st) && !ws.past_deadline()) {
@@ -268,14 +329,15 @@ qp::Status search_modes(const Problem& p, const Settings& s, Workspace& ws, Resu
     // modes below then skip what the descent tried.
     Visited descent(ws, ws.sticking.size());
     set_contact_modes(p, ws.kept_modes, ws);
-    descent.insert(ws.sticking, -1);
+    descent.insert(ws.sticking);
     st = repair_modes(p, s, ws, result, descent);
   }
-  // The uniform modes, all contacts inactive then all sticking, before any displacement bound is released.
-  for (const std::uint8_t mode : {std::uint8_t{0}, std::uint8_t{1}}) {
-    if (st != qp::Status::infeasible || ws.past_deadline()) break;
+  // The uniform modes, all contacts inactive, all sticking (and, with friction, all sliding), before any
+  // displacement bound is released.
+  for (const std::uint8_t mode : {kInactive, kSticking, kSliding}) {
+    if (st != qp::Status::infeasible || ws.past_deadline() || mode >= p.n_modes()) break;
     ws.modes.assign(ws.sticking.size(), mode);
-    if (!visited.insert(ws.modes, -1)) continue;
+    if (!visited.insert(ws.modes)) continue;
     set_contact_modes(p, ws.modes, ws);
     st = solve_piece(p, s, ws, result, true, false);
   }
@@ -290,7 +352,7 @@ qp::Status search_modes(const Problem& p, const Settings& s, Workspace& ws, Resu
 qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Result& result, bool warm) {
   Visited visited(ws, ws.sticking.size());
   ws.kept_modes = ws.sticking;  // the Gauss-Seidel modes
-  visited.insert(ws.sticking, -1);
+  visited.insert(ws.sticking);
   qp::Status st = solve_piece(p, s, ws, result, true, false);
   if (warm && st != qp::Status::solved && !ws.previous_row_state.empty()) {
     // The previous step's working set is a hint for a piece near the previous solution. Where it fails,
@@ -302,7 +364,7 @@ qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Resul
   if (st == qp::Status::infeasible && s.relaxation_check && !ws.past_deadline() &&
       relaxation_infeasible(p, s, ws, result)) {
     result.relaxation_infeasible = true;
-    ws.modes.assign(ws.sticking.size(), 1);
+    ws.modes.assign(ws.sticking.size(), kSticking);
     set_contact_modes(p, ws.modes, ws);
     st = solve_piece(p, s, ws, result, false, false);
   } else {
@@ -315,7 +377,7 @@ qp::Status first_piece(const Problem& p, const Settings& s, Workspace& ws, Resul
 /// Pivots until no candidate improves f or the limit is reached.
 Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result) {
   Visited visited(ws, ws.sticking.size());
-  visited.insert(ws.sticking, -1);
+  visited.insert(ws.sticking);
   auto& candidates = ws.candidates;
   double best = piece_objective(ws);
   const double ftol = s.improvement_tolerance * std::max({ws.objective_constant, std::abs(best),
@@ -323,12 +385,12 @@ Status pivot(const Problem& p, const Settings& s, Workspace& ws, Result& result)
   for (;;) {
     collect_candidates(p, s, ws, candidates);
     bool improved = false;
-    for (const auto& [dual, i] : candidates) {
-      if (!visited.insert(ws.sticking, i)) continue;
+    for (const auto& c : candidates) {
+      if (!visited.insert(ws.sticking, c.contact, c.mode)) continue;
       if (result.pivots >= s.max_pivots || ws.past_deadline()) return Status::local_optimum_at_pivot_limit;
       ws.qp_saved = ws.qp_result;
       ws.kept_modes = ws.sticking;
-      flip_contact(p, i, ws);
+      set_contact_mode(p, c.contact, c.mode, ws);
       const qp::Status st = solve_piece(p, s, ws, result, true, false);
       if (st == qp::Status::solved && piece_objective(ws) < best - ftol) {
         best = piece_objective(ws);

@@ -5,6 +5,11 @@
 /// δn = 0 in the working set, sticking with λn = 0 in the working set), tried by decreasing dual; the
 /// first that lowers f is pivoted (one contact at a time), modes already visited are skipped (no cycles),
 /// and the iteration stops when no candidate improves. The result can be a local optimum.
+///
+/// With friction (Problem::friction_coefficient) a contact has three modes, and the candidates also
+/// include a sticking contact on its pyramid's face λd = −μ λn (to sliding) and a sliding one with δd = 0
+/// (to sticking); the Gauss-Seidel modes start as sliding the sticking contacts whose force lies beyond
+/// that face.
 
 #include "solvers/qpcc_solver.hpp"
 

@@ -1,6 +1,7 @@
 /// @file qpcc_json.cpp
 #include "solvers/qpcc_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -98,7 +99,21 @@ std::optional<WarmStart> read_warm_start(const Reader& rd, const json& j, const 
   }
   for (const json& b : s) {
     if (!b.is_boolean()) rd.fail("warm_start.sticking", "expected booleans, got " + std::string(b.type_name()));
-    ws.sticking.push_back(b.get<bool>() ? 1 : 0);
+    ws.sticking.push_back(b.get<bool>() ? kSticking : kInactive);
+  }
+  if (w.contains("sliding")) {  // friction only; absent in files without it
+    const json& sl = w.at("sliding");
+    if (!sl.is_array() || static_cast<Index>(sl.size()) != p.n_contacts) {
+      rd.fail("warm_start.sliding", "expected " + std::to_string(p.n_contacts) + " booleans");
+    }
+    for (std::size_t i = 0; i < sl.size(); ++i) {
+      if (!sl[i].is_boolean()) rd.fail("warm_start.sliding", "expected booleans, got " + std::string(sl[i].type_name()));
+      if (!sl[i].get<bool>()) continue;
+      if (!p.has_friction() || ws.sticking[i] != kInactive) {
+        rd.fail("warm_start.sliding", "expected a sliding contact only with friction and not also sticking");
+      }
+      ws.sticking[i] = kSliding;
+    }
   }
   return ws;
 }
@@ -107,10 +122,15 @@ json number_or_null(const std::optional<double>& v) { return v ? json(*v) : json
 
 json vector_json(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
 
-json sticking_json(const std::vector<std::uint8_t>& s) {
+/// The contacts in `mode` as booleans.
+json modes_json(const std::vector<std::uint8_t>& modes, std::uint8_t mode) {
   json out = json::array();
-  for (auto b : s) out.push_back(b != 0);
+  for (auto m : modes) out.push_back(m == mode);
   return out;
+}
+
+bool any_sliding(const std::vector<std::uint8_t>& modes) {
+  return std::find(modes.begin(), modes.end(), kSliding) != modes.end();
 }
 
 void write_text(const std::string& path, const json& j) {
@@ -150,6 +170,8 @@ ProblemFile problem_from_json(const json& j, const std::string& source) {
   if (j.contains("contact_energy_weight"))  // absent in files written before the contact-work variant: 0
     p.contact_energy_weight = rd.number(rd.at("contact_energy_weight"), "contact_energy_weight");
   p.min_total_normal_force = rd.number_or_null(rd.at("min_total_normal_force"), "min_total_normal_force");
+  if (j.contains("friction_coefficient"))  // absent in files written before the friction variant: none
+    p.friction_coefficient = rd.number_or_null(rd.at("friction_coefficient"), "friction_coefficient");
   try {
     validate(p);
   } catch (const InvalidArgument& e) {
@@ -193,7 +215,12 @@ json problem_to_json(const Problem& p, const std::optional<WarmStart>& warm_star
   j["energy_weight"] = effective_energy_weight(p);  // ε as used: replaying the file solves the same QPCC
   j["contact_energy_weight"] = effective_contact_energy_weight(p);
   j["min_total_normal_force"] = number_or_null(p.min_total_normal_force);
-  if (warm_start) j["warm_start"] = {{"lambda", vector_json(warm_start->lambda)}, {"sticking", sticking_json(warm_start->sticking)}};
+  j["friction_coefficient"] = number_or_null(p.friction_coefficient);
+  if (warm_start) {
+    j["warm_start"] = {{"lambda", vector_json(warm_start->lambda)},
+                       {"sticking", modes_json(warm_start->sticking, kSticking)}};
+    if (any_sliding(warm_start->sticking)) j["warm_start"]["sliding"] = modes_json(warm_start->sticking, kSliding);
+  }
   return j;
 }
 
@@ -209,7 +236,8 @@ json result_to_json(const Result& r) {
   return {{"format", kFormat},
           {"status", to_string(r.status)},
           {"lambda", vector_json(r.lambda)},
-          {"sticking", sticking_json(r.sticking)},
+          {"sticking", modes_json(r.sticking, kSticking)},
+          {"sliding", modes_json(r.sticking, kSliding)},
           {"objective", r.objective},
           {"pivots", r.pivots},
           {"qp_iterations", r.qp_iterations},

@@ -2,6 +2,7 @@
 #include "solvers/qpcc_piece.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -41,15 +42,54 @@ void build_objective(const Problem& p, Workspace& ws) {
   ws.qp.h_norm = n ? ws.qp.H.lpNorm<Eigen::Infinity>() : 0.0;  // once per QPCC: every piece has this H
 }
 
-/// Rows: actuator displacements, Σ λn, contact (n, t1, t2); actuator force bounds.
+/// The unit free-slip direction d of each contact, (d1, d2) in its (t1, t2) frame: t1 where the free slip is
+/// zero (below 1e-12 of the largest free slip, or exactly zero).
+void compute_slip_directions(const Problem& p, Workspace& ws) {
+  const Index ne = p.n_effector_rows, na = p.n_actuators, nc = p.n_contacts;
+  ws.slip_direction.resize(2 * nc);
+  double largest = 0.0;
+  for (Index i = 0; i < nc; ++i) largest = std::max(largest, p.delta_free.segment<2>(ne + na + 3 * i + 1).norm());
+  for (Index i = 0; i < nc; ++i) {
+    const Eigen::Vector2d slip = p.delta_free.segment<2>(ne + na + 3 * i + 1);
+    const double norm = slip.norm();
+    ws.slip_direction.segment<2>(2 * i) = norm > 1e-12 * largest && norm > 0 ? Eigen::Vector2d(slip / norm)
+                                                                              : Eigen::Vector2d(1.0, 0.0);
+  }
+}
+
+/// Contact i's kFrictionRows rows (with friction): F1 = λd + μ λn, F2 = μ λn − λd, F3 = μ λn − λe,
+/// F4 = μ λn + λe, E = λe, D = δd − δd,free (the slip along d).
+void build_friction_rows(const Problem& p, Index i, Workspace& ws) {
+  const Index na = p.n_actuators, nc = p.n_contacts;
+  const double mu = *p.friction_coefficient;
+  const Eigen::Vector2d d = ws.slip_direction.segment<2>(2 * i), e(-d.y(), d.x());
+  const Index r = friction_row(na, nc, i), col = na + 3 * i, t_row = na + 1 + 3 * i + 1;
+  auto& C = ws.qp.C;
+  const std::array<double, 4> sign_n{mu, mu, mu, mu};
+  const std::array<Eigen::Vector2d, 4> tangential{d, Eigen::Vector2d(-d), Eigen::Vector2d(-e), e};
+  for (Index k = 0; k < 4; ++k) {
+    C(r + k, col) = sign_n[static_cast<std::size_t>(k)];
+    C.block<1, 2>(r + k, col + 1) = tangential[static_cast<std::size_t>(k)].transpose();
+  }
+  C.block<1, 2>(r + 4, col + 1) = e.transpose();
+  C.row(r + 5) = d.x() * C.row(t_row) + d.y() * C.row(t_row + 1);
+}
+
+/// Rows: actuator displacements, Σ λn, contact (n, t1, t2), friction rows (with friction); actuator force
+/// bounds.
 void build_rows(const Problem& p, Workspace& ws) {
   const Index ne = p.n_effector_rows, na = p.n_actuators, nc = p.n_contacts, n = p.n_variables();
-  ws.qp.C.setZero(na + 1 + 3 * nc, n);
+  const Index rows = piece_rows(p);
+  ws.qp.C.setZero(rows, n);
   ws.qp.C.topRows(na) = p.W.block(ne, ne, na, n);
   for (Index i = 0; i < nc; ++i) ws.qp.C(na, na + 3 * i) = 1.0;
-  ws.qp.C.bottomRows(3 * nc) = p.W.block(ne + na, ne, 3 * nc, n);
-  ws.qp.c_lower.setConstant(na + 1 + 3 * nc, -kInf);
-  ws.qp.c_upper.setConstant(na + 1 + 3 * nc, kInf);
+  ws.qp.C.middleRows(na + 1, 3 * nc) = p.W.block(ne + na, ne, 3 * nc, n);
+  if (p.has_friction()) {
+    compute_slip_directions(p, ws);
+    for (Index i = 0; i < nc; ++i) build_friction_rows(p, i, ws);
+  }
+  ws.qp.c_lower.setConstant(rows, -kInf);
+  ws.qp.c_upper.setConstant(rows, kInf);
   ws.qp.x_lower.setConstant(n, -kInf);
   ws.qp.x_upper.setConstant(n, kInf);
   for (Index a = 0; a < na; ++a) {
@@ -110,22 +150,38 @@ void prepare_pieces(const Problem& problem, Workspace& ws) {
 void set_contact_bounds(const Problem& problem, Index i, ContactBounds kind, Workspace& ws) {
   const Index ne = problem.n_effector_rows, na = problem.n_actuators;
   const Index row = na + 1 + 3 * i, col = na + 3 * i;
-  const bool stick = kind == ContactBounds::sticking, relaxed = kind == ContactBounds::relaxed;
+  const bool stick = kind == ContactBounds::sticking, slide = kind == ContactBounds::sliding;
+  const bool pressed = stick || slide || kind == ContactBounds::relaxed;
   for (Index k = 0; k < 3; ++k) {
     const double gap = -problem.delta_free[ne + na + 3 * i + k];
-    ws.qp.c_lower[row + k] = stick || k == 0 ? gap : -kInf;  // δn ≥ 0 in every kind, δ = 0 when sticking
-    ws.qp.c_upper[row + k] = stick ? gap : kInf;
-    ws.qp.x_lower[col + k] = stick || relaxed ? (k == 0 ? 0.0 : -kInf) : 0.0;  // λn ≥ 0, λ = 0 when inactive
-    ws.qp.x_upper[col + k] = stick || relaxed ? kInf : 0.0;
+    // δn ≥ 0 in every kind, δn = 0 when sticking or sliding, δt = 0 when sticking
+    ws.qp.c_lower[row + k] = stick || k == 0 ? gap : -kInf;
+    ws.qp.c_upper[row + k] = stick || (slide && k == 0) ? gap : kInf;
+    ws.qp.x_lower[col + k] = pressed ? (k == 0 ? 0.0 : -kInf) : 0.0;  // λn ≥ 0, λ = 0 when inactive
+    ws.qp.x_upper[col + k] = pressed ? kInf : 0.0;
+  }
+  if (!problem.has_friction()) return;
+  const Index r = friction_row(na, problem.n_contacts, i);
+  for (Index k = 0; k < kFrictionRows; ++k) ws.qp.c_lower[r + k] = -kInf, ws.qp.c_upper[r + k] = kInf;
+  if (stick) {
+    for (Index k = 0; k < 4; ++k) ws.qp.c_lower[r + k] = 0.0;  // the pyramid's four faces
+  } else if (slide) {
+    ws.qp.c_lower[r] = ws.qp.c_upper[r] = 0.0;          // λd = −μ λn
+    ws.qp.c_lower[r + 4] = ws.qp.c_upper[r + 4] = 0.0;  // λe = 0
+    // δd ≥ 0: D ≥ −d · δt,free
+    ws.qp.c_lower[r + 5] = -ws.slip_direction.segment<2>(2 * i).dot(problem.delta_free.segment<2>(ne + na + 3 * i + 1));
   }
 }
 
-void set_contact_modes(const Problem& problem, const std::vector<std::uint8_t>& sticking, Workspace& ws) {
-  ws.sticking = sticking;
+void set_contact_modes(const Problem& problem, const std::vector<std::uint8_t>& modes, Workspace& ws) {
+  ws.sticking = modes;
   for (Index i = 0; i < problem.n_contacts; ++i) {
-    set_contact_bounds(
-        problem, i,
-        sticking[static_cast<std::size_t>(i)] != 0 ? ContactBounds::sticking : ContactBounds::inactive, ws);
+    const std::uint8_t m = modes[static_cast<std::size_t>(i)];
+    set_contact_bounds(problem, i,
+                       m == kSticking  ? ContactBounds::sticking
+                       : m == kSliding ? ContactBounds::sliding
+                                       : ContactBounds::inactive,
+                       ws);
   }
 }
 

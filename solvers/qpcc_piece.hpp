@@ -18,24 +18,37 @@ namespace softinv::qpcc {
 /// the effective ε, and clears the releases. Resets the warm start if the sizes changed.
 void prepare_pieces(const Problem& problem, Workspace& workspace);
 
-/// The bounds of one contact in a piece: a mode, or the convex hull of both.
+/// The bounds of one contact in a piece: a mode, or the convex hull of all.
 enum class ContactBounds : std::uint8_t {
   inactive,  ///< λ = 0, δn ≥ 0
-  sticking,  ///< λn ≥ 0, δ = 0
-  relaxed,   ///< λn ≥ 0, δn ≥ 0, λt and δt free (holds both modes' sets)
+  sticking,  ///< λn ≥ 0, δ = 0; with friction also the pyramid |λd| ≤ μ λn, |λe| ≤ μ λn
+  sliding,   ///< friction only: λn ≥ 0, δn = 0, λd = −μ λn, λe = 0, δd ≥ 0
+  relaxed,   ///< λn ≥ 0, δn ≥ 0, λt and δt free, no pyramid (holds every mode's set)
 };
 
-/// Sets the bounds of contact i's three variables and three rows in the piece (workspace.sticking is
-/// left as it was).
+/// Friction rows per contact (with friction): F1 = λd + μ λn, F2 = μ λn − λd, F3 = μ λn − λe,
+/// F4 = μ λn + λe, E = λe, D = δd − δd,free (qpcc_problem.hpp's d and e).
+inline constexpr Index kFrictionRows = 6;
+/// The first friction row of contact i in a piece: after the na + 1 + 3 nc rows of the paper's layout.
+inline Index friction_row(Index n_actuators, Index n_contacts, Index i) {
+  return n_actuators + 1 + 3 * n_contacts + kFrictionRows * i;
+}
+/// The piece's row count: na + 1 + 3 nc, plus kFrictionRows nc with friction.
+inline Index piece_rows(const Problem& p) {
+  return p.n_actuators + 1 + (3 + (p.has_friction() ? kFrictionRows : 0)) * p.n_contacts;
+}
+
+/// Sets the bounds of contact i's three variables and its rows in the piece (workspace.sticking is left
+/// as it was).
 void set_contact_bounds(const Problem& problem, Index i, ContactBounds kind, Workspace& workspace);
 
 /// Sets the contact bounds of the piece for the given modes.
-/// @param[in] sticking  (nc) 1 sticking, 0 inactive
-void set_contact_modes(const Problem& problem, const std::vector<std::uint8_t>& sticking, Workspace& workspace);
+/// @param[in] modes  (nc) kInactive, kSticking or kSliding (qpcc_problem.hpp)
+void set_contact_modes(const Problem& problem, const std::vector<std::uint8_t>& modes, Workspace& workspace);
 
 /// Sets the contact bounds of the piece to the QPCC's convex relaxation: for every contact λn ≥ 0 and
-/// δn ≥ 0, its tangential forces and displacements free (the union of both modes' sets, and its convex
-/// hull). workspace.sticking is left as it was.
+/// δn ≥ 0, its tangential forces and displacements free, no pyramid (the union of every mode's sets, and
+/// its convex hull). workspace.sticking is left as it was.
 void set_relaxed_contacts(const Problem& problem, Workspace& workspace);
 
 /// Solves the current piece (warm from workspace.qp_result if warm), releasing displacement bounds that

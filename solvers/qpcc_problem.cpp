@@ -71,6 +71,9 @@ void validate(const Problem& p) {
       [] { return "a finite ε_c ≥ 0"; }, [&] { return std::to_string(p.contact_energy_weight); });
   expect(!p.min_total_normal_force || std::isfinite(*p.min_total_normal_force), "min_total_normal_force",
          [] { return "a finite number or none"; }, [] { return "a NaN or infinity"; });
+  expect(!p.friction_coefficient || (std::isfinite(*p.friction_coefficient) && *p.friction_coefficient > 0),
+         "friction_coefficient", [] { return "a finite μ > 0 or none"; },
+         [&] { return std::to_string(*p.friction_coefficient); });
 }
 
 namespace {

@@ -8,7 +8,16 @@
 ///     f(λ) = ½ Σ_i w_i (δe,i)² + ½ ε λaᵀ Waa λa,   δ = W_{·,x} λ + δ_free   (x: actuator and contact columns)
 /// subject to the actuator force and displacement bounds, Σ λn ≥ λc,min (optional), and per contact
 /// either inactive (λn = λt = 0, δn ≥ 0) or sticking (λn ≥ 0, δn = δt1 = δt2 = 0).
+///
+/// Variant with Coulomb friction (Problem::friction_coefficient μ, a solver variant beyond the paper, whose
+/// section V names the missing sliding contacts as its main limit): a sticking contact's force lies in the
+/// friction pyramid |λd| ≤ μ λn, |λe| ≤ μ λn, and a third mode, sliding, has δn = 0, λd = −μ λn, λe = 0 and
+/// a slip δd ≥ 0. Here d is the unit direction of the contact's free-motion slip (δt1, δt2)_free (t1 where
+/// that slip is zero) and e ⟂ d, both in the contact's tangent plane; λd = d · (λt1, λt2), δd likewise. The
+/// sliding direction is thus fixed per QPCC (the free slip, one linearisation per time step): a contact
+/// slides only along its free slip, and the slip across it (δe) is free.
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -17,6 +26,11 @@
 namespace softinv::qpcc {
 
 using Index = Eigen::Index;
+
+/// A contact's mode in a QP piece (Result::sticking and the warm start hold these values).
+inline constexpr std::uint8_t kInactive = 0;  ///< λ = 0, δn ≥ 0
+inline constexpr std::uint8_t kSticking = 1;  ///< λn ≥ 0, δ = 0 (and λ in the friction pyramid with friction)
+inline constexpr std::uint8_t kSliding = 2;   ///< friction only: λn ≥ 0, δn = 0, λd = −μ λn, λe = 0, δd ≥ 0
 
 /// Limits of one actuator; an empty optional is no bound. Per-step variation limits are folded in by the
 /// caller.
@@ -48,6 +62,13 @@ struct Problem {
   /// scale_energy_weight. 0 (the default): the paper's QPCC.
   double contact_energy_weight = 0.0;
   std::optional<double> min_total_normal_force;  ///< Σ λn ≥ this (force units), or none
+  /// Coulomb friction coefficient μ > 0 (dimensionless): sticking within the friction pyramid, and the
+  /// sliding mode (see the file comment). None: the paper's sticking-or-inactive contacts, no cone.
+  std::optional<double> friction_coefficient;
+
+  [[nodiscard]] bool has_friction() const { return friction_coefficient.has_value(); }
+  /// The modes a contact can take: 2, or 3 with friction.
+  [[nodiscard]] int n_modes() const { return has_friction() ? 3 : 2; }
 
   [[nodiscard]] Index size() const { return n_effector_rows + n_actuators + 3 * n_contacts; }
   [[nodiscard]] Index n_variables() const { return n_actuators + 3 * n_contacts; }

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "solvers/qpcc_problem.hpp"
@@ -15,7 +17,37 @@ namespace softinv::qpcc::testing {
 // The QPs work to 1e-9 relative tolerances on O(1) data; 1e-6 leaves room for the conditioning of W.
 inline constexpr double kFeasTol = 1e-6;
 
-/// The QPCC's constraints at the result: contact modes, actuator bounds, the total normal force.
+/// The unit free-slip direction d of contact i in its (t1, t2) frame, as the friction variant defines it
+/// (qpcc_problem.hpp): t1 where the free slip is zero.
+inline Eigen::Vector2d slip_direction(const Problem& p, Index i) {
+  const Index c0 = p.n_effector_rows + p.n_actuators;
+  double largest = 0.0;
+  for (Index k = 0; k < p.n_contacts; ++k) largest = std::max(largest, p.delta_free.segment<2>(c0 + 3 * k + 1).norm());
+  const Eigen::Vector2d slip = p.delta_free.segment<2>(c0 + 3 * i + 1);
+  return slip.norm() > 1e-12 * largest && slip.norm() > 0 ? Eigen::Vector2d(slip.normalized()) : Eigen::Vector2d(1, 0);
+}
+
+/// With friction: a sticking contact's force in the pyramid |λd| ≤ μ λn, |λe| ≤ μ λn; a sliding one's
+/// δn = 0, λd = −μ λn, λe = 0, δd ≥ 0.
+inline void expect_friction_mode(const Problem& p, const Result& r, Index i, double ls, double ds,
+                                 const std::string& where) {
+  const Index na = p.n_actuators, c0 = p.n_effector_rows + na;
+  const double mu = *p.friction_coefficient;
+  const Eigen::Vector2d d = slip_direction(p, i), e(-d.y(), d.x());
+  const double ln = r.lambda[na + 3 * i];
+  const Eigen::Vector2d lt = r.lambda.segment<2>(na + 3 * i + 1), dt = r.delta.segment<2>(c0 + 3 * i + 1);
+  if (r.sticking[static_cast<std::size_t>(i)] == kSticking) {
+    EXPECT_LT(std::abs(d.dot(lt)), mu * ln + kFeasTol * ls) << where << " contact " << i << " outside the pyramid";
+    EXPECT_LT(std::abs(e.dot(lt)), mu * ln + kFeasTol * ls) << where << " contact " << i << " outside the pyramid";
+  } else {
+    EXPECT_NEAR(d.dot(lt), -mu * ln, kFeasTol * ls) << where << " contact " << i << " sliding";
+    EXPECT_NEAR(e.dot(lt), 0.0, kFeasTol * ls) << where << " contact " << i << " sliding";
+    EXPECT_GT(d.dot(dt), -kFeasTol * ds) << where << " contact " << i << " slides against its friction";
+  }
+}
+
+/// The QPCC's constraints at the result: contact modes (with the friction variant's), actuator bounds,
+/// the total normal force.
 inline void expect_feasible(const Problem& p, const Result& r, const std::string& where) {
   const Index ne = p.n_effector_rows, na = p.n_actuators, c0 = ne + na;
   ASSERT_EQ(r.lambda.size(), p.n_variables()) << where;
@@ -24,13 +56,19 @@ inline void expect_feasible(const Problem& p, const Result& r, const std::string
   for (Index i = 0; i < p.n_contacts; ++i) {
     const auto lam = r.lambda.segment<3>(na + 3 * i);
     const auto del = r.delta.segment<3>(c0 + 3 * i);
-    if (r.sticking[static_cast<std::size_t>(i)]) {
+    const std::uint8_t mode = r.sticking[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(mode == kInactive || mode == kSticking || (mode == kSliding && p.has_friction())) << where;
+    if (mode == kSticking) {
       EXPECT_GT(lam[0], -kFeasTol * ls) << where << " contact " << i;
       EXPECT_LT(del.lpNorm<Eigen::Infinity>(), kFeasTol * ds) << where << " contact " << i;
+    } else if (mode == kSliding) {
+      EXPECT_GT(lam[0], -kFeasTol * ls) << where << " contact " << i;
+      EXPECT_LT(std::abs(del[0]), kFeasTol * ds) << where << " contact " << i;
     } else {
       EXPECT_EQ(lam.lpNorm<Eigen::Infinity>(), 0.0) << where << " contact " << i;
       EXPECT_GT(del[0], -kFeasTol * ds) << where << " contact " << i;
     }
+    if (mode != kInactive && p.has_friction()) expect_friction_mode(p, r, i, ls, ds, where);
     EXPECT_LT(std::abs(lam[0] * del[0]), kFeasTol * ls * ds) << where << " contact " << i;
   }
   for (Index a = 0; a < na && !p.actuators.empty(); ++a) {
