@@ -286,6 +286,18 @@ void Simulation::fill_problem(StepRecord& r) {
   problem_.contact_energy_weight = scene_.control.contact_energy_weight;
   problem_.min_total_normal_force = contacts_.empty() ? std::nullopt : scene_.control.min_total_normal_force;
   problem_.friction_coefficient = scene_.control.friction_coefficient;
+  problem_.friction_slip.resize(0);
+  if (problem_.friction_coefficient && problem_.n_contacts > 0 && applied_actuation_.size() == problem_.n_actuators) {
+    // The slip that the free motion makes with the previous step's actuation sets the sliding directions.
+    const Index c0 = n_effector_rows_ + problem_.n_actuators, nc = problem_.n_contacts;
+    const Eigen::VectorXd held = held_actuation();
+    problem_.friction_slip.resize(2 * nc);
+    for (Index i = 0; i < nc; ++i) {
+      const auto rows = Eigen::seqN(c0 + 3 * i + 1, 2);
+      problem_.friction_slip.segment<2>(2 * i) =
+          problem_.delta_free(rows) + W_(rows, Eigen::seqN(n_effector_rows_, problem_.n_actuators)) * held;
+    }
+  }
 }
 
 void Simulation::qpcc_phase(StepRecord& r) {

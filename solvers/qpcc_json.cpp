@@ -172,6 +172,8 @@ ProblemFile problem_from_json(const json& j, const std::string& source) {
   p.min_total_normal_force = rd.number_or_null(rd.at("min_total_normal_force"), "min_total_normal_force");
   if (j.contains("friction_coefficient"))  // absent in files written before the friction variant: none
     p.friction_coefficient = rd.number_or_null(rd.at("friction_coefficient"), "friction_coefficient");
+  if (j.contains("friction_slip") && !j.at("friction_slip").is_null())
+    p.friction_slip = rd.vector(rd.at("friction_slip"), "friction_slip", 2 * p.n_contacts);
   try {
     validate(p);
   } catch (const InvalidArgument& e) {
@@ -216,6 +218,7 @@ json problem_to_json(const Problem& p, const std::optional<WarmStart>& warm_star
   j["contact_energy_weight"] = effective_contact_energy_weight(p);
   j["min_total_normal_force"] = number_or_null(p.min_total_normal_force);
   j["friction_coefficient"] = number_or_null(p.friction_coefficient);
+  if (p.friction_slip.size()) j["friction_slip"] = vector_json(p.friction_slip);
   if (warm_start) {
     j["warm_start"] = {{"lambda", vector_json(warm_start->lambda)},
                        {"sticking", modes_json(warm_start->sticking, kSticking)}};

@@ -42,15 +42,21 @@ void build_objective(const Problem& p, Workspace& ws) {
   ws.qp.h_norm = n ? ws.qp.H.lpNorm<Eigen::Infinity>() : 0.0;  // once per QPCC: every piece has this H
 }
 
-/// The unit free-slip direction d of each contact, (d1, d2) in its (t1, t2) frame: t1 where the free slip is
-/// zero (below 1e-12 of the largest free slip, or exactly zero).
+/// The tangential slip of contact i that sets its sliding direction: Problem::friction_slip, else the free slip.
+Eigen::Vector2d reference_slip(const Problem& p, Index i) {
+  if (p.friction_slip.size() > 0) return p.friction_slip.segment<2>(2 * i);
+  return p.delta_free.segment<2>(p.n_effector_rows + p.n_actuators + 3 * i + 1);
+}
+
+/// The unit sliding direction d of each contact, (d1, d2) in its (t1, t2) frame, along its reference slip
+/// (reference_slip): t1 where that slip is zero (below 1e-12 of the largest, or exactly zero).
 void compute_slip_directions(const Problem& p, Workspace& ws) {
-  const Index ne = p.n_effector_rows, na = p.n_actuators, nc = p.n_contacts;
+  const Index nc = p.n_contacts;
   ws.slip_direction.resize(2 * nc);
   double largest = 0.0;
-  for (Index i = 0; i < nc; ++i) largest = std::max(largest, p.delta_free.segment<2>(ne + na + 3 * i + 1).norm());
+  for (Index i = 0; i < nc; ++i) largest = std::max(largest, reference_slip(p, i).norm());
   for (Index i = 0; i < nc; ++i) {
-    const Eigen::Vector2d slip = p.delta_free.segment<2>(ne + na + 3 * i + 1);
+    const Eigen::Vector2d slip = reference_slip(p, i);
     const double norm = slip.norm();
     ws.slip_direction.segment<2>(2 * i) = norm > 1e-12 * largest && norm > 0 ? Eigen::Vector2d(slip / norm)
                                                                               : Eigen::Vector2d(1.0, 0.0);

@@ -65,6 +65,11 @@ struct Problem {
   /// Coulomb friction coefficient μ > 0 (dimensionless): sticking within the friction pyramid, and the
   /// sliding mode (see the file comment). None: the paper's sticking-or-inactive contacts, no cone.
   std::optional<double> friction_coefficient;
+  /// (2 nc) or empty, mm: with friction, a tangential slip (δt1, δt2) per contact whose direction is the
+  /// sliding mode's d; empty: the free slip δt,free. The loop passes the slip that the free motion makes
+  /// with the previous step's actuation, δt,free + W_{t,a} λa,prev: the free motion of a cable robot
+  /// carries no tension, so its own slip can point anywhere (the trunk uncurls by several mm a step).
+  Eigen::VectorXd friction_slip;
 
   [[nodiscard]] bool has_friction() const { return friction_coefficient.has_value(); }
   /// The modes a contact can take: 2, or 3 with friction.

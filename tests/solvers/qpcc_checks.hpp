@@ -17,13 +17,16 @@ namespace softinv::qpcc::testing {
 // The QPs work to 1e-9 relative tolerances on O(1) data; 1e-6 leaves room for the conditioning of W.
 inline constexpr double kFeasTol = 1e-6;
 
-/// The unit free-slip direction d of contact i in its (t1, t2) frame, as the friction variant defines it
-/// (qpcc_problem.hpp): t1 where the free slip is zero.
+/// The unit sliding direction d of contact i in its (t1, t2) frame, as the friction variant defines it
+/// (qpcc_problem.hpp): along Problem::friction_slip, else the free slip; t1 where that slip is zero.
 inline Eigen::Vector2d slip_direction(const Problem& p, Index i) {
   const Index c0 = p.n_effector_rows + p.n_actuators;
+  const auto reference = [&](Index k) -> Eigen::Vector2d {
+    return p.friction_slip.size() ? p.friction_slip.segment<2>(2 * k) : p.delta_free.segment<2>(c0 + 3 * k + 1);
+  };
   double largest = 0.0;
-  for (Index k = 0; k < p.n_contacts; ++k) largest = std::max(largest, p.delta_free.segment<2>(c0 + 3 * k + 1).norm());
-  const Eigen::Vector2d slip = p.delta_free.segment<2>(c0 + 3 * i + 1);
+  for (Index k = 0; k < p.n_contacts; ++k) largest = std::max(largest, reference(k).norm());
+  const Eigen::Vector2d slip = reference(i);
   return slip.norm() > 1e-12 * largest && slip.norm() > 0 ? Eigen::Vector2d(slip.normalized()) : Eigen::Vector2d(1, 0);
 }
 
