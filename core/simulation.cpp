@@ -429,7 +429,7 @@ void Simulation::record_phase(StepRecord& r) {
   }
   for (std::size_t c = 0; c < applied_->sticking.size(); ++c) {
     if (applied_->sticking[c] != qpcc::kInactive) {
-      ++(applied_->sticking[c] == qpcc::kSliding ? r.sliding : r.sticking);
+      ++(applied_->sticking[c] == qpcc::kSticking ? r.sticking : r.sliding);
       r.normal_force_sum += applied_->lambda[problem_.n_actuators + 3 * static_cast<Index>(c)];
     }
   }

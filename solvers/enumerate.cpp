@@ -14,8 +14,8 @@
 namespace softinv::qpcc {
 namespace {
 
-/// The modes of enumeration step k: a reflected Gray code in base `base` (2, or 3 with friction), so that
-/// consecutive steps differ in one contact by one mode and the warm starts stay close.
+/// The modes of enumeration step k: a reflected Gray code in base `base` (2, or 4 with friction), so that
+/// consecutive steps differ in one contact and the warm starts stay close.
 void modes_of(std::uint64_t k, int base, std::vector<std::uint8_t>& modes) {
   const auto b = static_cast<std::uint64_t>(base);
   bool reflect = false;
@@ -34,8 +34,8 @@ void modes_of(std::uint64_t k, int base, std::vector<std::uint8_t>& modes) {
 void EnumerateSolver::solve(const Problem& problem, const Settings& settings, Workspace& ws, Result& result) const {
   const auto start = std::chrono::steady_clock::now();
   const Index nc = problem.n_contacts;
-  const int base = problem.n_modes();  // 2, or 3 with friction
-  if (nc > settings.enumerate_max_contacts || nc > (base == 2 ? 30 : 19)) {
+  const int base = problem.n_modes();  // 2, or 4 with friction
+  if (nc > settings.enumerate_max_contacts || nc > (base == 2 ? 30 : 15)) {
     throw InvalidArgument("qpcc enumerate: expected at most " + std::to_string(settings.enumerate_max_contacts) +
                           " contacts (" + std::to_string(base) + "^nc QPs), got " + std::to_string(nc));
   }

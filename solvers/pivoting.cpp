@@ -101,13 +101,15 @@ void start_point(Workspace& ws, bool with_working_set) {
 }
 
 /// With friction: the Gauss-Seidel sticking contacts whose force lies beyond the pyramid's face
-/// λd = −μ λn (the Gauss-Seidel contacts have no cone) start as sliding. Needs ws.slip_direction.
+/// λd = −μ λn (+μ λn) start as sliding forward (back); the Gauss-Seidel contacts have no cone. Needs
+/// ws.slip_direction.
 void slide_beyond_pyramid(const Problem& p, Workspace& ws) {
   const double mu = *p.friction_coefficient;
   for (Index i = 0; i < p.n_contacts; ++i) {
     auto& mode = ws.modes[static_cast<std::size_t>(i)];
     const double lambda_d = ws.slip_direction.segment<2>(2 * i).dot(ws.lambda_c.segment<2>(3 * i + 1));
     if (mode == kSticking && lambda_d < -mu * ws.lambda_c[3 * i]) mode = kSliding;
+    if (mode == kSticking && lambda_d > mu * ws.lambda_c[3 * i]) mode = kSlidingBack;
   }
 }
 
@@ -131,10 +133,16 @@ double lower_row_dual(const Workspace& ws, Index row) {
   return q.row_state[static_cast<std::size_t>(row)] == qp::Active::lower ? q.y[row] * ws.qp.row_norms[row] : 0.0;
 }
 
+/// The dual of row `row` when it is active at its upper bound (scaled by the row's norm, sign turned), else 0.
+double upper_row_dual(const Workspace& ws, Index row) {
+  const qp::Result& q = ws.qp_result;
+  return q.row_state[static_cast<std::size_t>(row)] == qp::Active::upper ? -q.y[row] * ws.qp.row_norms[row] : 0.0;
+}
+
 /// Mode changes whose bound or row is active in the working set with a positive dual, by decreasing dual:
 /// a sticking or sliding contact with λn = 0 to inactive, an inactive one with δn = 0 to sticking; with
-/// friction, a sticking one on the pyramid's face λd = −μ λn to sliding, a sliding one with δd = 0 to
-/// sticking.
+/// friction, a sticking one on the pyramid's face λd = −μ λn (+μ λn) to sliding forward (back), a sliding
+/// one with δd = 0 to sticking.
 void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws,
                         std::vector<Workspace::Candidate>& candidates) {
   const Index na = p.n_actuators, nc = p.n_contacts;
@@ -156,8 +164,12 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
     if (q.bound_state[static_cast<std::size_t>(col)] == qp::Active::lower) add(q.z[col], i, kInactive);
     if (!p.has_friction()) continue;
     const Index r = friction_row(na, nc, i);
-    if (mode == kSticking) add(lower_row_dual(ws, r), i, kSliding);
-    else add(lower_row_dual(ws, r + 5), i, kSticking);
+    if (mode == kSticking) {
+      add(lower_row_dual(ws, r), i, kSliding);
+      add(lower_row_dual(ws, r + 1), i, kSlidingBack);
+    } else {
+      add(mode == kSliding ? lower_row_dual(ws, r + 5) : upper_row_dual(ws, r + 5), i, kSticking);
+    }
   }
   std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.dual > b.dual; });
 }
@@ -197,7 +209,8 @@ double rows_violation(const Workspace& ws, Index first, Index count, double x_no
 
 /// The mode change for contact i from its violations at a failed piece's least infeasible point, and their
 /// size: inactive to sticking; sticking to sliding where its pyramid is violated more than its contact rows
-/// and λn ≥ 0, else to inactive; sliding to sticking where δd ≥ 0 is violated most, else to inactive.
+/// and λn ≥ 0 (back where the face λd ≤ μ λn is the violated one), else to inactive; sliding to sticking
+/// where its slip's sign is violated most, else to inactive.
 std::pair<double, std::uint8_t> violation_of(const Problem& p, const Workspace& ws, Index i, double x_norm) {
   const Index na = p.n_actuators;
   const std::uint8_t mode = ws.sticking[static_cast<std::size_t>(i)];
@@ -207,8 +220,10 @@ std::pair<double, std::uint8_t> violation_of(const Problem& p, const Workspace& 
   if (!p.has_friction()) return {v, kInactive};
   const Index r = friction_row(na, p.n_contacts, i);
   if (mode == kSticking) {
-    const double cone = rows_violation(ws, r, 4, x_norm);
-    return cone > v ? std::pair{cone, kSliding} : std::pair{v, kInactive};
+    const double forward = rows_violation(ws, r, 1, x_norm), back = rows_violation(ws, r + 1, 1, x_norm);
+    const double cone = std::max(rows_violation(ws, r, 4, x_norm), 0.0);
+    if (cone <= v) return {v, kInactive};
+    return {cone, back > forward ? kSlidingBack : kSliding};
   }
   const double slip = rows_violation(ws, r + 5, 1, x_norm);
   return {std::max({v, slip, rows_violation(ws, r, 5, x_norm)}), slip >= v ? kSticking : kInactive};
@@ -332,9 +347,9 @@ qp::Status search_modes(const Problem& p, const Settings& s, Workspace& ws, Resu
     descent.insert(ws.sticking);
     st = repair_modes(p, s, ws, result, descent);
   }
-  // The uniform modes, all contacts inactive, all sticking (and, with friction, all sliding), before any
-  // displacement bound is released.
-  for (const std::uint8_t mode : {kInactive, kSticking, kSliding}) {
+  // The uniform modes, all contacts inactive, all sticking (and, with friction, all sliding forward, all
+  // back), before any displacement bound is released.
+  for (const std::uint8_t mode : {kInactive, kSticking, kSliding, kSlidingBack}) {
     if (st != qp::Status::infeasible || ws.past_deadline() || mode >= p.n_modes()) break;
     ws.modes.assign(ws.sticking.size(), mode);
     if (!visited.insert(ws.modes)) continue;

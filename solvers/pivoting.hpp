@@ -6,10 +6,10 @@
 /// first that lowers f is pivoted (one contact at a time), modes already visited are skipped (no cycles),
 /// and the iteration stops when no candidate improves. The result can be a local optimum.
 ///
-/// With friction (Problem::friction_coefficient) a contact has three modes, and the candidates also
-/// include a sticking contact on its pyramid's face λd = −μ λn (to sliding) and a sliding one with δd = 0
-/// (to sticking); the Gauss-Seidel modes start as sliding the sticking contacts whose force lies beyond
-/// that face.
+/// With friction (Problem::friction_coefficient) a contact has four modes, and the candidates also
+/// include a sticking contact on its pyramid's face λd = ∓μ λn (to sliding forward or back) and a sliding
+/// one with δd = 0 (to sticking); the Gauss-Seidel modes start as sliding the sticking contacts whose force
+/// lies beyond those faces.
 
 #include "solvers/qpcc_solver.hpp"
 

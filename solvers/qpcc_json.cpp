@@ -108,11 +108,15 @@ std::optional<WarmStart> read_warm_start(const Reader& rd, const json& j, const 
     }
     for (std::size_t i = 0; i < sl.size(); ++i) {
       if (!sl[i].is_boolean()) rd.fail("warm_start.sliding", "expected booleans, got " + std::string(sl[i].type_name()));
-      if (!sl[i].get<bool>()) continue;
-      if (!p.has_friction() || ws.sticking[i] != kInactive) {
-        rd.fail("warm_start.sliding", "expected a sliding contact only with friction and not also sticking");
+      if (!sl[i].is_number_integer() && !sl[i].is_boolean()) {
+        rd.fail("warm_start.sliding", "expected 0, 1 (forward) or -1 (back), got " + std::string(sl[i].type_name()));
       }
-      ws.sticking[i] = kSliding;
+      const int dir = sl[i].is_boolean() ? (sl[i].get<bool>() ? 1 : 0) : sl[i].get<int>();
+      if (dir == 0) continue;
+      if (!p.has_friction() || ws.sticking[i] != kInactive || (dir != 1 && dir != -1)) {
+        rd.fail("warm_start.sliding", "expected ±1 only with friction and on a contact that is not also sticking");
+      }
+      ws.sticking[i] = dir > 0 ? kSliding : kSlidingBack;
     }
   }
   return ws;
@@ -129,8 +133,15 @@ json modes_json(const std::vector<std::uint8_t>& modes, std::uint8_t mode) {
   return out;
 }
 
+/// The sliding contacts as 1 (forward, along d), −1 (back) and 0 (not sliding).
+json sliding_json(const std::vector<std::uint8_t>& modes) {
+  json out = json::array();
+  for (auto m : modes) out.push_back(m == kSliding ? 1 : m == kSlidingBack ? -1 : 0);
+  return out;
+}
+
 bool any_sliding(const std::vector<std::uint8_t>& modes) {
-  return std::find(modes.begin(), modes.end(), kSliding) != modes.end();
+  return std::any_of(modes.begin(), modes.end(), [](std::uint8_t m) { return m == kSliding || m == kSlidingBack; });
 }
 
 void write_text(const std::string& path, const json& j) {
@@ -222,7 +233,7 @@ json problem_to_json(const Problem& p, const std::optional<WarmStart>& warm_star
   if (warm_start) {
     j["warm_start"] = {{"lambda", vector_json(warm_start->lambda)},
                        {"sticking", modes_json(warm_start->sticking, kSticking)}};
-    if (any_sliding(warm_start->sticking)) j["warm_start"]["sliding"] = modes_json(warm_start->sticking, kSliding);
+    if (any_sliding(warm_start->sticking)) j["warm_start"]["sliding"] = sliding_json(warm_start->sticking);
   }
   return j;
 }
@@ -240,7 +251,7 @@ json result_to_json(const Result& r) {
           {"status", to_string(r.status)},
           {"lambda", vector_json(r.lambda)},
           {"sticking", modes_json(r.sticking, kSticking)},
-          {"sliding", modes_json(r.sticking, kSliding)},
+          {"sliding", sliding_json(r.sticking)},
           {"objective", r.objective},
           {"pivots", r.pivots},
           {"qp_iterations", r.qp_iterations},

@@ -156,7 +156,8 @@ void prepare_pieces(const Problem& problem, Workspace& ws) {
 void set_contact_bounds(const Problem& problem, Index i, ContactBounds kind, Workspace& ws) {
   const Index ne = problem.n_effector_rows, na = problem.n_actuators;
   const Index row = na + 1 + 3 * i, col = na + 3 * i;
-  const bool stick = kind == ContactBounds::sticking, slide = kind == ContactBounds::sliding;
+  const bool stick = kind == ContactBounds::sticking, back = kind == ContactBounds::sliding_back;
+  const bool slide = kind == ContactBounds::sliding || back;
   const bool pressed = stick || slide || kind == ContactBounds::relaxed;
   for (Index k = 0; k < 3; ++k) {
     const double gap = -problem.delta_free[ne + na + 3 * i + k];
@@ -172,10 +173,12 @@ void set_contact_bounds(const Problem& problem, Index i, ContactBounds kind, Wor
   if (stick) {
     for (Index k = 0; k < 4; ++k) ws.qp.c_lower[r + k] = 0.0;  // the pyramid's four faces
   } else if (slide) {
-    ws.qp.c_lower[r] = ws.qp.c_upper[r] = 0.0;          // λd = −μ λn
+    const Index face = back ? r + 1 : r;
+    ws.qp.c_lower[face] = ws.qp.c_upper[face] = 0.0;    // λd = −μ λn (forward), +μ λn (back)
     ws.qp.c_lower[r + 4] = ws.qp.c_upper[r + 4] = 0.0;  // λe = 0
-    // δd ≥ 0: D ≥ −d · δt,free
-    ws.qp.c_lower[r + 5] = -ws.slip_direction.segment<2>(2 * i).dot(problem.delta_free.segment<2>(ne + na + 3 * i + 1));
+    // δd ≥ 0 (forward), ≤ 0 (back): D against −d · δt,free
+    const double free_d = ws.slip_direction.segment<2>(2 * i).dot(problem.delta_free.segment<2>(ne + na + 3 * i + 1));
+    (back ? ws.qp.c_upper : ws.qp.c_lower)[r + 5] = -free_d;
   }
 }
 
@@ -184,9 +187,10 @@ void set_contact_modes(const Problem& problem, const std::vector<std::uint8_t>& 
   for (Index i = 0; i < problem.n_contacts; ++i) {
     const std::uint8_t m = modes[static_cast<std::size_t>(i)];
     set_contact_bounds(problem, i,
-                       m == kSticking  ? ContactBounds::sticking
-                       : m == kSliding ? ContactBounds::sliding
-                                       : ContactBounds::inactive,
+                       m == kSticking       ? ContactBounds::sticking
+                       : m == kSliding      ? ContactBounds::sliding
+                       : m == kSlidingBack  ? ContactBounds::sliding_back
+                                            : ContactBounds::inactive,
                        ws);
   }
 }

@@ -23,6 +23,7 @@ enum class ContactBounds : std::uint8_t {
   inactive,  ///< λ = 0, δn ≥ 0
   sticking,  ///< λn ≥ 0, δ = 0; with friction also the pyramid |λd| ≤ μ λn, |λe| ≤ μ λn
   sliding,   ///< friction only: λn ≥ 0, δn = 0, λd = −μ λn, λe = 0, δd ≥ 0
+  sliding_back,  ///< friction only: λn ≥ 0, δn = 0, λd = +μ λn, λe = 0, δd ≤ 0
   relaxed,   ///< λn ≥ 0, δn ≥ 0, λt and δt free, no pyramid (holds every mode's set)
 };
 
@@ -43,7 +44,7 @@ inline Index piece_rows(const Problem& p) {
 void set_contact_bounds(const Problem& problem, Index i, ContactBounds kind, Workspace& workspace);
 
 /// Sets the contact bounds of the piece for the given modes.
-/// @param[in] modes  (nc) kInactive, kSticking or kSliding (qpcc_problem.hpp)
+/// @param[in] modes  (nc) kInactive, kSticking, kSliding or kSlidingBack (qpcc_problem.hpp)
 void set_contact_modes(const Problem& problem, const std::vector<std::uint8_t>& modes, Workspace& workspace);
 
 /// Sets the contact bounds of the piece to the QPCC's convex relaxation: for every contact λn ≥ 0 and

@@ -11,11 +11,12 @@
 ///
 /// Variant with Coulomb friction (Problem::friction_coefficient μ, a solver variant beyond the paper, whose
 /// section V names the missing sliding contacts as its main limit): a sticking contact's force lies in the
-/// friction pyramid |λd| ≤ μ λn, |λe| ≤ μ λn, and a third mode, sliding, has δn = 0, λd = −μ λn, λe = 0 and
-/// a slip δd ≥ 0. Here d is the unit direction of the contact's free-motion slip (δt1, δt2)_free (t1 where
-/// that slip is zero) and e ⟂ d, both in the contact's tangent plane; λd = d · (λt1, λt2), δd likewise. The
-/// sliding direction is thus fixed per QPCC (the free slip, one linearisation per time step): a contact
-/// slides only along its free slip, and the slip across it (δe) is free.
+/// friction pyramid |λd| ≤ μ λn, |λe| ≤ μ λn, and two more modes slide: forward, δn = 0, λd = −μ λn,
+/// λe = 0 and a slip δd ≥ 0; back, the same with λd = +μ λn and δd ≤ 0. Here d is the unit direction of a
+/// reference slip (Problem::friction_slip, else the free slip (δt1, δt2)_free; t1 where it is zero) and
+/// e ⟂ d, both in the contact's tangent plane; λd = d · (λt1, λt2), δd likewise. The sliding line is thus
+/// fixed per QPCC (one linearisation per time step): a contact slides along ±d, and its slip across d (δe)
+/// is free.
 
 #include <cstdint>
 #include <optional>
@@ -31,6 +32,7 @@ using Index = Eigen::Index;
 inline constexpr std::uint8_t kInactive = 0;  ///< λ = 0, δn ≥ 0
 inline constexpr std::uint8_t kSticking = 1;  ///< λn ≥ 0, δ = 0 (and λ in the friction pyramid with friction)
 inline constexpr std::uint8_t kSliding = 2;   ///< friction only: λn ≥ 0, δn = 0, λd = −μ λn, λe = 0, δd ≥ 0
+inline constexpr std::uint8_t kSlidingBack = 3;  ///< friction only: λn ≥ 0, δn = 0, λd = +μ λn, λe = 0, δd ≤ 0
 
 /// Limits of one actuator; an empty optional is no bound. Per-step variation limits are folded in by the
 /// caller.
@@ -72,8 +74,8 @@ struct Problem {
   Eigen::VectorXd friction_slip;
 
   [[nodiscard]] bool has_friction() const { return friction_coefficient.has_value(); }
-  /// The modes a contact can take: 2, or 3 with friction.
-  [[nodiscard]] int n_modes() const { return has_friction() ? 3 : 2; }
+  /// The modes a contact can take: 2, or 4 with friction.
+  [[nodiscard]] int n_modes() const { return has_friction() ? 4 : 2; }
 
   [[nodiscard]] Index size() const { return n_effector_rows + n_actuators + 3 * n_contacts; }
   [[nodiscard]] Index n_variables() const { return n_actuators + 3 * n_contacts; }

@@ -31,7 +31,7 @@ inline Eigen::Vector2d slip_direction(const Problem& p, Index i) {
 }
 
 /// With friction: a sticking contact's force in the pyramid |λd| ≤ μ λn, |λe| ≤ μ λn; a sliding one's
-/// δn = 0, λd = −μ λn, λe = 0, δd ≥ 0.
+/// δn = 0, λd = −μ λn, λe = 0, δd ≥ 0 (forward) or λd = +μ λn, δd ≤ 0 (back).
 inline void expect_friction_mode(const Problem& p, const Result& r, Index i, double ls, double ds,
                                  const std::string& where) {
   const Index na = p.n_actuators, c0 = p.n_effector_rows + na;
@@ -43,9 +43,10 @@ inline void expect_friction_mode(const Problem& p, const Result& r, Index i, dou
     EXPECT_LT(std::abs(d.dot(lt)), mu * ln + kFeasTol * ls) << where << " contact " << i << " outside the pyramid";
     EXPECT_LT(std::abs(e.dot(lt)), mu * ln + kFeasTol * ls) << where << " contact " << i << " outside the pyramid";
   } else {
-    EXPECT_NEAR(d.dot(lt), -mu * ln, kFeasTol * ls) << where << " contact " << i << " sliding";
+    const double sign = r.sticking[static_cast<std::size_t>(i)] == kSliding ? 1.0 : -1.0;
+    EXPECT_NEAR(d.dot(lt), -sign * mu * ln, kFeasTol * ls) << where << " contact " << i << " sliding";
     EXPECT_NEAR(e.dot(lt), 0.0, kFeasTol * ls) << where << " contact " << i << " sliding";
-    EXPECT_GT(d.dot(dt), -kFeasTol * ds) << where << " contact " << i << " slides against its friction";
+    EXPECT_GT(sign * d.dot(dt), -kFeasTol * ds) << where << " contact " << i << " slides against its friction";
   }
 }
 
@@ -60,11 +61,12 @@ inline void expect_feasible(const Problem& p, const Result& r, const std::string
     const auto lam = r.lambda.segment<3>(na + 3 * i);
     const auto del = r.delta.segment<3>(c0 + 3 * i);
     const std::uint8_t mode = r.sticking[static_cast<std::size_t>(i)];
-    ASSERT_TRUE(mode == kInactive || mode == kSticking || (mode == kSliding && p.has_friction())) << where;
+    ASSERT_TRUE(mode == kInactive || mode == kSticking || ((mode == kSliding || mode == kSlidingBack) && p.has_friction()))
+        << where;
     if (mode == kSticking) {
       EXPECT_GT(lam[0], -kFeasTol * ls) << where << " contact " << i;
       EXPECT_LT(del.lpNorm<Eigen::Infinity>(), kFeasTol * ds) << where << " contact " << i;
-    } else if (mode == kSliding) {
+    } else if (mode == kSliding || mode == kSlidingBack) {
       EXPECT_GT(lam[0], -kFeasTol * ls) << where << " contact " << i;
       EXPECT_LT(std::abs(del[0]), kFeasTol * ds) << where << " contact " << i;
     } else {

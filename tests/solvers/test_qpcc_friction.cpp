@@ -1,9 +1,9 @@
 /// @file test_qpcc_friction.cpp
 /// The friction variant (Problem::friction_coefficient): a contact sticks within the friction pyramid or
-/// slides along its free slip with λd = −μ λn. One contact by hand, where exactly one mode is feasible for
-/// each μ; seeded random problems, where the pivoting solver's point satisfies every mode's conditions and
-/// is never below the global optimum of the 3^nc pieces (EnumerateSolver); bad μ and the variants that
-/// cannot take it are refused.
+/// slides along ±d (its reference slip's direction) with λd = ∓μ λn. One contact by hand, where exactly one
+/// mode is feasible for each μ, whichever way the reference slip points; seeded random problems, where the
+/// pivoting solver's point satisfies every mode's conditions and is never below the global optimum of the
+/// 4^nc pieces (EnumerateSolver); bad μ and the variants that cannot take it are refused.
 
 #include <gtest/gtest.h>
 
@@ -24,6 +24,7 @@ namespace {
 using softinv::qpcc::Index;
 using softinv::qpcc::kInactive;
 using softinv::qpcc::kSliding;
+using softinv::qpcc::kSlidingBack;
 using softinv::qpcc::kSticking;
 using softinv::qpcc::Problem;
 using softinv::qpcc::Result;
@@ -82,6 +83,16 @@ TEST(QpccFriction, OneContactSticksInsideThePyramidAndSlidesOutsideIt) {
       EXPECT_NEAR(r.lambda[2], 0.0, tol) << who << " μ " << mu;
       EXPECT_NEAR(r.delta[2], 1.0 - mu / 2.0, 1e-9) << who << " μ " << mu << ": the slip";
       softinv::qpcc::testing::expect_feasible(one_contact(mu), r, who);
+      // The same with a reference slip against the real one: the contact slides back along d = −t1, with
+      // the same forces and slip.
+      Problem reversed = one_contact(mu);
+      reversed.friction_slip = Eigen::Vector2d(-1.0, 0.0);
+      const Result back = solve(*solver, reversed);
+      ASSERT_EQ(back.status, Status::solved) << who << " μ " << mu << " reversed";
+      EXPECT_EQ(back.sticking[0], kSlidingBack) << who << " μ " << mu << " reversed";
+      EXPECT_NEAR(back.lambda[1], -mu * 0.5 / c, tol) << who << " μ " << mu << " reversed";
+      EXPECT_NEAR(back.delta[2], 1.0 - mu / 2.0, 1e-9) << who << " μ " << mu << " reversed";
+      softinv::qpcc::testing::expect_feasible(reversed, back, who + " reversed");
     }
   }
 }
@@ -99,10 +110,10 @@ Problem random_problem(Index nc, std::uint64_t seed, double mu) {
 }
 
 // The pivoting solver's point is a point of one mode's piece, so never below the global optimum over all
-// 3^nc pieces (enumerate); the comparison allows the QPs' 1e-6 relative. Both are checked against every
+// 4^nc pieces (enumerate); the comparison allows the QPs' 1e-6 relative. Both are checked against every
 // mode's conditions. That the pivoting solver also finds the global optimum on most instances, and uses the
 // sliding mode on some, is counted so that the test fails if the variant never slides or is mostly
-// suboptimal (measured: 94 of the 96 instances feasible, 88 of them solved to the global optimum, 54 with a sliding
+// suboptimal (measured: 95 of the 96 instances feasible, 86 of them solved to the global optimum, 55 with a sliding
 // contact).
 TEST(QpccFriction, PivotingIsFeasibleAndNeverBelowTheGlobalOptimumOnRandomProblems) {
   const softinv::qpcc::PivotingSolver pivoting;
@@ -128,7 +139,7 @@ TEST(QpccFriction, PivotingIsFeasibleAndNeverBelowTheGlobalOptimumOnRandomProble
         EXPECT_GE(r.objective, best.objective - 1e-6 * scale) << where;
         if (r.objective <= best.objective + 1e-6 * scale) ++optimal;
         for (const auto m : r.sticking) {
-          if (m == kSliding) {
+          if (m == kSliding || m == kSlidingBack) {
             ++with_sliding;
             break;
           }
