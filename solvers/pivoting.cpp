@@ -142,7 +142,7 @@ double upper_row_dual(const Workspace& ws, Index row) {
 /// Mode changes whose bound or row is active in the working set with a positive dual, by decreasing dual:
 /// a sticking or sliding contact with λn = 0 to inactive, an inactive one with δn = 0 to sticking; with
 /// friction, a sticking one on the pyramid's face λd = −μ λn (+μ λn) to sliding forward (back), a sliding
-/// one with δd = 0 to sticking.
+/// one to sticking (by the dual of δd = 0 where that is active, else last).
 void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws,
                         std::vector<Workspace::Candidate>& candidates) {
   const Index na = p.n_actuators, nc = p.n_contacts;
@@ -168,7 +168,12 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
       add(lower_row_dual(ws, r), i, kSliding);
       add(lower_row_dual(ws, r + 1), i, kSlidingBack);
     } else {
-      add(mode == kSliding ? lower_row_dual(ws, r + 5) : upper_row_dual(ws, r + 5), i, kSticking);
+      // A sliding contact whose slip is not zero is a local optimum of its piece, yet its sticking piece may
+      // be feasible and better (the hung cup of the trunk-cup slid off at μ = 1 without this): it is tried
+      // too, after the candidates with a dual.
+      const double d = mode == kSliding ? lower_row_dual(ws, r + 5) : upper_row_dual(ws, r + 5);
+      if (d > tol) add(d, i, kSticking);
+      else candidates.push_back({0.0, i, kSticking});
     }
   }
   std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.dual > b.dual; });

@@ -7,8 +7,8 @@
 /// and the iteration stops when no candidate improves. The result can be a local optimum.
 ///
 /// With friction (Problem::friction_coefficient) a contact has four modes, and the candidates also
-/// include a sticking contact on its pyramid's face λd = ∓μ λn (to sliding forward or back) and a sliding
-/// one with δd = 0 (to sticking); the Gauss-Seidel modes start as sliding the sticking contacts whose force
+/// include a sticking contact on its pyramid's face λd = ∓μ λn (to sliding forward or back) and every
+/// sliding one (to sticking); the Gauss-Seidel modes start as sliding the sticking contacts whose force
 /// lies beyond those faces.
 
 #include "solvers/qpcc_solver.hpp"

@@ -113,7 +113,7 @@ Problem random_problem(Index nc, std::uint64_t seed, double mu) {
 // 4^nc pieces (enumerate); the comparison allows the QPs' 1e-6 relative. Both are checked against every
 // mode's conditions. That the pivoting solver also finds the global optimum on most instances, and uses the
 // sliding mode on some, is counted so that the test fails if the variant never slides or is mostly
-// suboptimal (measured: 95 of the 96 instances feasible, 86 of them solved to the global optimum, 55 with a sliding
+// suboptimal (measured: 95 of the 96 instances feasible, 88 of them solved to the global optimum, 54 with a sliding
 // contact).
 TEST(QpccFriction, PivotingIsFeasibleAndNeverBelowTheGlobalOptimumOnRandomProblems) {
   const softinv::qpcc::PivotingSolver pivoting;
