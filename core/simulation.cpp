@@ -83,6 +83,7 @@ const char* to_string(CorrectionSource source) {
     case CorrectionSource::qpcc_without_min_normal_force:
       return "qpcc_without_min_normal_force";
     case CorrectionSource::held_actuation_contacts: return "held_actuation_contacts";
+    case CorrectionSource::held_actuation_sticking: return "held_actuation_sticking";
     case CorrectionSource::held_actuation_free: return "held_actuation_free";
   }
   return "unknown";
@@ -342,7 +343,8 @@ Eigen::VectorXd Simulation::held_actuation() const {
 /// step's force bounds) and the contacts are solved by the same QPCC solver with the actuation fixed (its
 /// displacement bounds dropped, as a displacement release does, and without the minimum total normal force, a
 /// grasp objective that the contacts under a fixed actuation need not reach) from a Gauss-Seidel start at
-/// that actuation. If that fails too, the held actuation is applied with no contact force: the contacts may
+/// that actuation; with friction, where that fails, again with the paper's sticking contacts. If that fails
+/// too, the held actuation is applied with no contact force: the contacts may
 /// stay penetrating this step (the next step's QPCC sees the deeper gap), which is safe where a force that
 /// violates its piece is not.
 bool Simulation::solve_without_min_normal_force(StepRecord& r) {
@@ -379,6 +381,16 @@ void Simulation::fall_back(StepRecord& r) {
   if (applicable(fallback_result_.status) && fallback_result_.lambda.allFinite()) {
     r.correction = CorrectionSource::held_actuation_contacts;
     return;
+  }
+  if (fallback_problem_.friction_coefficient) {
+    fallback_problem_.friction_coefficient.reset();
+    fallback_problem_.friction_slip.resize(0);
+    solver_.solve(fallback_problem_, s, fallback_workspace_, fallback_result_);
+    r.fallback_status = fallback_result_.status;
+    if (applicable(fallback_result_.status) && fallback_result_.lambda.allFinite()) {
+      r.correction = CorrectionSource::held_actuation_sticking;
+      return;
+    }
   }
   r.correction = CorrectionSource::held_actuation_free;
   fallback_result_.lambda.setZero(problem_.n_variables());

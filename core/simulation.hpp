@@ -40,6 +40,9 @@ enum class CorrectionSource : std::uint8_t {
   /// fallback: actuation held (held_actuation()), the contacts by the same QPCC solver on λc alone (without
   /// the minimum total normal force)
   held_actuation_contacts,
+  /// friction variant only, where held_actuation_contacts failed: the same with the paper's sticking contacts
+  /// (no cone), whose contacts-only problem the pyramid's linearisation can leave without a feasible mode
+  held_actuation_sticking,
   held_actuation_free,  ///< last resort: actuation held, no contact force (contacts may stay penetrating this
                         ///< step)
 };

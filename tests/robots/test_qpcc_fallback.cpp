@@ -118,6 +118,46 @@ TEST(QpccFallback, WhenTheFallbackFailsTooNoContactForceIsApplied) {
   EXPECT_NEAR(max_move, kFreeFall, 0.02 * kFreeFall);
 }
 
+/// Fails every problem with friction (as the pyramid's linearisation can leave a contacts-only problem
+/// without a feasible mode); solves the others with the pivoting solver.
+class FailsWithFriction final : public qpcc::Solver {
+ public:
+  void solve(const qpcc::Problem& p, const qpcc::Settings& s, qpcc::Workspace& ws, qpcc::Result& r) const override {
+    if (!p.has_friction()) {
+      qpcc::PivotingSolver().solve(p, s, ws, r);
+      return;
+    }
+    r = qpcc::Result{};
+    r.status = qpcc::Status::infeasible;
+    r.lambda.setZero(p.n_variables());
+    r.sticking.assign(static_cast<std::size_t>(p.n_contacts), qpcc::kInactive);
+  }
+  [[nodiscard]] const char* name() const override { return "fails-with-friction"; }
+};
+
+// With friction, where the held actuation's contacts-only solve fails too, the contacts are solved once more
+// with the paper's sticking contacts before the last resort of no contact force: the ground still carries the
+// spherical robot.
+TEST(QpccFallback, WithFrictionTheContactsFallBackToStickingBeforeNoForce) {
+  const auto robot = make_spherical_robot({});
+  Scene& s = robot->scene();
+  s.control.friction_coefficient = 1.0;
+  const FailsWithFriction solver;
+  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
+  for (int k = 1; k <= 3; ++k) {
+    robot->update_targets(k, k * s.dt);
+    const StepRecord r = sim.step();
+    ASSERT_GT(r.contacts, 0) << "step " << k;
+    EXPECT_EQ(r.status, qpcc::Status::infeasible) << "step " << k;
+    EXPECT_EQ(r.correction, CorrectionSource::held_actuation_sticking) << "step " << k;
+    EXPECT_EQ(r.fallback_status, qpcc::Status::solved) << "step " << k;
+    EXPECT_EQ(r.sliding, 0) << "step " << k;
+    if (k >= 2) {
+      EXPECT_GT(r.normal_force_sum, kCarried) << "step " << k;
+    }
+  }
+}
+
 // An unreachable grasp objective (Σ λn ≥ 1000 N on a 0.1 N body resting on the ground) makes the real
 // pivoting QPCC infeasible; the fallback drops that objective (it is not physics) and solves the same QPCC
 // again, actuation still free, so the ground still carries the body instead of it falling freely.
