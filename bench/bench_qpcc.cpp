@@ -4,6 +4,8 @@
 /// 300 contact variables; cold (no warm start) and warm (a sequence of nearby problems, as between time
 /// steps). Also the bare QP piece (13, 60, 89, 321 variables), cold and hot-started, to compare with the
 /// qpOASES figures of the issue. One thread. Counters: pivots, QP iterations, solved fraction per solve.
+/// BM_QpccCold's second argument 1 solves the friction variant (μ = 0.5, solvers/README.md) of the same
+/// problems.
 
 #include <benchmark/benchmark.h>
 
@@ -46,7 +48,10 @@ void set_counters(benchmark::State& state, double pivots, double qp_it, double s
 void BM_QpccCold(benchmark::State& state) {
   const RandomProblemShape e = softinv::qpcc::paper_shape(static_cast<int>(state.range(0)));
   std::vector<Problem> problems;
-  for (std::uint64_t seed = 0; seed < 16; ++seed) problems.push_back(make_problem(e, 9000 + seed));
+  for (std::uint64_t seed = 0; seed < 16; ++seed) {
+    problems.push_back(make_problem(e, 9000 + seed));
+    if (state.range(1) != 0) problems.back().friction_coefficient = 0.5;
+  }
   const softinv::qpcc::PivotingSolver solver;
   softinv::qpcc::Settings settings;
   settings.warm_start = false;
@@ -60,7 +65,7 @@ void BM_QpccCold(benchmark::State& state) {
     solved += r.status == softinv::qpcc::Status::solved ? 1 : 0;
   }
   set_counters(state, pivots, qp_it, solved, n);
-  state.SetLabel(label(e));
+  state.SetLabel(label(e) + (state.range(1) != 0 ? ", friction 0.5" : ""));
 }
 
 void BM_QpccWarm(benchmark::State& state) {
@@ -123,7 +128,9 @@ void BM_QpPiece(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_QpccCold)->DenseRange(0, softinv::qpcc::kPaperShapeCount - 1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QpccCold)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, softinv::qpcc::kPaperShapeCount - 1, 1), {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_QpccWarm)->DenseRange(0, softinv::qpcc::kPaperShapeCount - 1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_QpPiece)->ArgsProduct({{0, 1, 2, 4}, {0, 1}})->Unit(benchmark::kMillisecond);
 
