@@ -30,8 +30,10 @@ struct QpccOptions {
 
 void run_qpcc(const QpccOptions& o) {
   qpcc::ProblemFile file = qpcc::read_problem_file(o.problem);
-  if (o.friction == 0.0) file.problem.friction_coefficient.reset();
-  else if (o.friction > 0.0) file.problem.friction_coefficient = o.friction;
+  if (o.friction == 0.0)
+    file.problem.friction_coefficient.reset();
+  else if (o.friction > 0.0)
+    file.problem.friction_coefficient = o.friction;
   qpcc::Settings settings;
   settings.max_pivots = o.max_pivots;
   settings.branch_and_bound_max_nodes = o.max_nodes;
@@ -67,8 +69,9 @@ void add_qpcc_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-time-ms", options->max_time_ms, "Time budget of the pivoting solver, ms (0: none)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--friction", options->friction,
-                  "Replace the file's friction coefficient μ (0: none, the paper's contacts; default: the file's)")
+  cmd->add_option(
+         "--friction", options->friction,
+         "Replace the file's friction coefficient μ (0: none, the paper's contacts; default: the file's)")
       ->check(CLI::Range(0.0, 1e3));
   cmd->add_flag("--no-relaxation-check", options->no_relaxation_check,
                 "Search the contact modes of an infeasible first piece even where the convex relaxation "

@@ -120,9 +120,10 @@ void add_run_command(CLI::App& app) {
          "QPCC variant: ε_c of a contact-work term ½ ε_c λcᵀ Wcc λc, scaled like ε (0: the paper's QPCC)")
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
-  cmd->add_option("--friction", o->friction,
-                  "QPCC variant: Coulomb friction μ of every contact, sticking within the friction pyramid or "
-                  "sliding (0: the paper's sticking-or-inactive contacts)")
+  cmd->add_option(
+         "--friction", o->friction,
+         "QPCC variant: Coulomb friction μ of every contact, sticking within the friction pyramid or "
+         "sliding (0: the paper's sticking-or-inactive contacts)")
       ->check(CLI::Range(0.0, 1e3))
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();

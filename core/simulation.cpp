@@ -83,7 +83,8 @@ const char* to_string(CorrectionSource source) {
     case CorrectionSource::qpcc_without_min_normal_force:
       return "qpcc_without_min_normal_force";
     case CorrectionSource::held_actuation_contacts: return "held_actuation_contacts";
-    case CorrectionSource::held_actuation_sticking: return "held_actuation_sticking";
+    case CorrectionSource::held_actuation_sticking:
+      return "held_actuation_sticking";
     case CorrectionSource::held_actuation_free: return "held_actuation_free";
   }
   return "unknown";
@@ -288,7 +289,8 @@ void Simulation::fill_problem(StepRecord& r) {
   problem_.min_total_normal_force = contacts_.empty() ? std::nullopt : scene_.control.min_total_normal_force;
   problem_.friction_coefficient = scene_.control.friction_coefficient;
   problem_.friction_slip.resize(0);
-  if (problem_.friction_coefficient && problem_.n_contacts > 0 && applied_actuation_.size() == problem_.n_actuators) {
+  if (problem_.friction_coefficient && problem_.n_contacts > 0 &&
+      applied_actuation_.size() == problem_.n_actuators) {
     // The slip that the free motion makes with the previous step's actuation sets the sliding directions.
     const Index c0 = n_effector_rows_ + problem_.n_actuators, nc = problem_.n_contacts;
     const Eigen::VectorXd held = held_actuation();

@@ -57,7 +57,7 @@ struct StepRecord {
   PhaseTimes ms;
   Index contacts = 0;         ///< detected contacts
   Index sticking = 0;         ///< sticking contacts in the solution
-  Index sliding = 0;          ///< sliding contacts in the solution (ControlSettings::friction_coefficient only)
+  Index sliding = 0;  ///< sliding contacts in the solution (ControlSettings::friction_coefficient only)
   Index constraint_rows = 0;  ///< m
   qpcc::Status status = qpcc::Status::solved;  ///< the QPCC's status (before any fallback)
   CorrectionSource correction = CorrectionSource::qpcc;  ///< where the applied λ came from

@@ -89,8 +89,8 @@ class TrajectoryWriter {
          << r.pivots;
     for (double t : phase_values(r.ms)) out_ << ',' << t;
     out_ << ',' << to_string(r.correction) << ','
-         << (r.correction == CorrectionSource::qpcc ? "" : qpcc::to_string(r.fallback_status)) << ',' << r.sliding
-         << '\n';
+         << (r.correction == CorrectionSource::qpcc ? "" : qpcc::to_string(r.fallback_status)) << ','
+         << r.sliding << '\n';
   }
 
  private:

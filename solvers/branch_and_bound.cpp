@@ -128,9 +128,10 @@ void BranchAndBoundSolver::solve(const Problem& problem, const Settings& setting
                                  Result& result) const {
   const auto start = std::chrono::steady_clock::now();
   if (problem.has_friction()) {
-    throw InvalidArgument("qpcc branch_and_bound: friction_coefficient: expected none (its branching has two modes "
-                          "a contact), got " + std::to_string(*problem.friction_coefficient) +
-                          "; use the pivoting or enumerate solver");
+    throw InvalidArgument(
+        "qpcc branch_and_bound: friction_coefficient: expected none (its branching has two modes "
+        "a contact), got " +
+        std::to_string(*problem.friction_coefficient) + "; use the pivoting or enumerate solver");
   }
   Settings seed = settings;
   seed.release_infeasible_displacement = false;

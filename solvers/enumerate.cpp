@@ -36,8 +36,9 @@ void EnumerateSolver::solve(const Problem& problem, const Settings& settings, Wo
   const Index nc = problem.n_contacts;
   const int base = problem.n_modes();  // 2, or 4 with friction
   if (nc > settings.enumerate_max_contacts || nc > (base == 2 ? 30 : 15)) {
-    throw InvalidArgument("qpcc enumerate: expected at most " + std::to_string(settings.enumerate_max_contacts) +
-                          " contacts (" + std::to_string(base) + "^nc QPs), got " + std::to_string(nc));
+    throw InvalidArgument("qpcc enumerate: expected at most " +
+                          std::to_string(settings.enumerate_max_contacts) + " contacts (" +
+                          std::to_string(base) + "^nc QPs), got " + std::to_string(nc));
   }
   reset_result(result);
   prepare_pieces(problem, ws);

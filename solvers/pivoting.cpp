@@ -27,7 +27,9 @@ class Visited {
     key_.assign(words_, 0);
   }
   /// Whether the modes with contact i set to `mode` (i < 0: no change) were tried.
-  bool contains(const std::vector<std::uint8_t>& modes, Index i, std::uint8_t mode) { return find(pack(modes, i, mode)); }
+  bool contains(const std::vector<std::uint8_t>& modes, Index i, std::uint8_t mode) {
+    return find(pack(modes, i, mode));
+  }
   /// Records the modes with contact i set to `mode` (i < 0: no change); false if already recorded.
   bool insert(const std::vector<std::uint8_t>& modes, Index i, std::uint8_t mode) {
     if (find(pack(modes, i, mode))) return false;
@@ -37,7 +39,8 @@ class Visited {
   bool insert(const std::vector<std::uint8_t>& modes) { return insert(modes, -1, 0); }
 
  private:
-  const std::vector<std::uint64_t>& pack(const std::vector<std::uint8_t>& modes, Index changed, std::uint8_t mode) {
+  const std::vector<std::uint64_t>& pack(const std::vector<std::uint8_t>& modes, Index changed,
+                                         std::uint8_t mode) {
     std::fill(key_.begin(), key_.end(), std::uint64_t{0});
     for (std::size_t c = 0; c < modes.size(); ++c) {
       const std::uint64_t m = static_cast<Index>(c) == changed ? mode : modes[c];
@@ -130,13 +133,16 @@ void initialise(const Problem& p, const Settings& s, Workspace& ws, Result& resu
 /// The dual of row `row` when it is active at its lower bound (scaled by the row's norm), else 0.
 double lower_row_dual(const Workspace& ws, Index row) {
   const qp::Result& q = ws.qp_result;
-  return q.row_state[static_cast<std::size_t>(row)] == qp::Active::lower ? q.y[row] * ws.qp.row_norms[row] : 0.0;
+  return q.row_state[static_cast<std::size_t>(row)] == qp::Active::lower ? q.y[row] * ws.qp.row_norms[row]
+                                                                         : 0.0;
 }
 
-/// The dual of row `row` when it is active at its upper bound (scaled by the row's norm, sign turned), else 0.
+/// The dual of row `row` when it is active at its upper bound (scaled by the row's norm, sign turned), else
+/// 0.
 double upper_row_dual(const Workspace& ws, Index row) {
   const qp::Result& q = ws.qp_result;
-  return q.row_state[static_cast<std::size_t>(row)] == qp::Active::upper ? -q.y[row] * ws.qp.row_norms[row] : 0.0;
+  return q.row_state[static_cast<std::size_t>(row)] == qp::Active::upper ? -q.y[row] * ws.qp.row_norms[row]
+                                                                         : 0.0;
 }
 
 /// Mode changes whose bound or row is active in the working set with a positive dual, by decreasing dual:
@@ -172,11 +178,14 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
       // be feasible and better (the hung cup of the trunk-cup slid off at μ = 1 without this): it is tried
       // too, after the candidates with a dual.
       const double d = mode == kSliding ? lower_row_dual(ws, r + 5) : upper_row_dual(ws, r + 5);
-      if (d > tol) add(d, i, kSticking);
-      else candidates.push_back({0.0, i, kSticking});
+      if (d > tol)
+        add(d, i, kSticking);
+      else
+        candidates.push_back({0.0, i, kSticking});
     }
   }
-  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.dual > b.dual; });
+  std::sort(candidates.begin(), candidates.end(),
+            [](const auto& a, const auto& b) { return a.dual > b.dual; });
 }
 
 /// One contact's change of mode; contact < 0: none.
@@ -193,7 +202,8 @@ ModeChange closest_inactive_contact(const Problem& p, const Workspace& ws, Visit
   ModeChange best;
   double gap = std::numeric_limits<double>::infinity();
   for (Index i = 0; i < p.n_contacts; ++i) {
-    if (ws.sticking[static_cast<std::size_t>(i)] != kInactive || visited.contains(ws.sticking, i, kSticking)) continue;
+    if (ws.sticking[static_cast<std::size_t>(i)] != kInactive || visited.contains(ws.sticking, i, kSticking))
+      continue;
     const Index row = na + 1 + 3 * i;
     const double g = ws.row_values[row] - ws.qp.c_lower[row];
     if (g < gap) gap = g, best = {i, kSticking};
@@ -207,7 +217,8 @@ double rows_violation(const Workspace& ws, Index first, Index count, double x_no
   for (Index row = first; row < first + count; ++row) {
     const double cx = ws.row_values[row];
     const double scale = ws.qp.row_norms[row] * x_norm;
-    v = std::max(v, std::max({ws.qp.c_lower[row] - cx, cx - ws.qp.c_upper[row], 0.0}) / std::max(scale, 1e-300));
+    v = std::max(v,
+                 std::max({ws.qp.c_lower[row] - cx, cx - ws.qp.c_upper[row], 0.0}) / std::max(scale, 1e-300));
   }
   return v;
 }
@@ -290,7 +301,8 @@ qp::Status repair_modes(const Problem& p, const Settings& s, Workspace& ws, Resu
         if (m < best_merit) best_merit = m, best = {i, mode};
       }
     }
-    if (best.contact < 0 || ws.timed_out) break;  // a local minimum of the merit (or the budget or the time spent)
+    if (best.contact < 0 || ws.timed_out)
+      break;  // a local minimum of the merit (or the budget or the time spent)
     ws.modes = ws.kept_modes;
     ws.modes[static_cast<std::size_t>(best.contact)] = best.mode;
     set_contact_modes(p, ws.modes, ws);

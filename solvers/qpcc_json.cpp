@@ -107,14 +107,17 @@ std::optional<WarmStart> read_warm_start(const Reader& rd, const json& j, const 
       rd.fail("warm_start.sliding", "expected " + std::to_string(p.n_contacts) + " booleans");
     }
     for (std::size_t i = 0; i < sl.size(); ++i) {
-      if (!sl[i].is_boolean()) rd.fail("warm_start.sliding", "expected booleans, got " + std::string(sl[i].type_name()));
+      if (!sl[i].is_boolean())
+        rd.fail("warm_start.sliding", "expected booleans, got " + std::string(sl[i].type_name()));
       if (!sl[i].is_number_integer() && !sl[i].is_boolean()) {
-        rd.fail("warm_start.sliding", "expected 0, 1 (forward) or -1 (back), got " + std::string(sl[i].type_name()));
+        rd.fail("warm_start.sliding",
+                "expected 0, 1 (forward) or -1 (back), got " + std::string(sl[i].type_name()));
       }
       const int dir = sl[i].is_boolean() ? (sl[i].get<bool>() ? 1 : 0) : sl[i].get<int>();
       if (dir == 0) continue;
       if (!p.has_friction() || ws.sticking[i] != kInactive || (dir != 1 && dir != -1)) {
-        rd.fail("warm_start.sliding", "expected ±1 only with friction and on a contact that is not also sticking");
+        rd.fail("warm_start.sliding",
+                "expected ±1 only with friction and on a contact that is not also sticking");
       }
       ws.sticking[i] = dir > 0 ? kSliding : kSlidingBack;
     }
@@ -141,7 +144,8 @@ json sliding_json(const std::vector<std::uint8_t>& modes) {
 }
 
 bool any_sliding(const std::vector<std::uint8_t>& modes) {
-  return std::any_of(modes.begin(), modes.end(), [](std::uint8_t m) { return m == kSliding || m == kSlidingBack; });
+  return std::any_of(modes.begin(), modes.end(),
+                     [](std::uint8_t m) { return m == kSliding || m == kSlidingBack; });
 }
 
 void write_text(const std::string& path, const json& j) {

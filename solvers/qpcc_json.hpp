@@ -18,7 +18,8 @@ namespace softinv::qpcc {
 /// The optional "warm_start" of a dump: a previous solution.
 struct WarmStart {
   Eigen::VectorXd lambda;              ///< (na + 3 nc)
-  std::vector<std::uint8_t> sticking;  ///< (nc) modes: kInactive, kSticking, kSliding ("sticking" and "sliding" booleans)
+  std::vector<std::uint8_t>
+      sticking;  ///< (nc) modes: kInactive, kSticking, kSliding ("sticking" and "sliding" booleans)
 };
 
 /// A problem file: the problem and its optional warm start.
@@ -39,8 +40,8 @@ nlohmann::json problem_to_json(const Problem& problem, const std::optional<WarmS
 void write_problem_file(const std::string& path, const Problem& problem,
                         const std::optional<WarmStart>& warm_start = std::nullopt);
 
-/// The result object: status, lambda, sticking, sliding, objective, pivots, qp_iterations, time_ms and the extras
-/// (qp_solves, residuals, effective_energy_weight, releases).
+/// The result object: status, lambda, sticking, sliding, objective, pivots, qp_iterations, time_ms and the
+/// extras (qp_solves, residuals, effective_energy_weight, releases).
 nlohmann::json result_to_json(const Result& result);
 /// Writes the result; throws Error if the file cannot be written.
 void write_result_file(const std::string& path, const Result& result);

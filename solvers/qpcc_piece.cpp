@@ -42,7 +42,8 @@ void build_objective(const Problem& p, Workspace& ws) {
   ws.qp.h_norm = n ? ws.qp.H.lpNorm<Eigen::Infinity>() : 0.0;  // once per QPCC: every piece has this H
 }
 
-/// The tangential slip of contact i that sets its sliding direction: Problem::friction_slip, else the free slip.
+/// The tangential slip of contact i that sets its sliding direction: Problem::friction_slip, else the free
+/// slip.
 Eigen::Vector2d reference_slip(const Problem& p, Index i) {
   if (p.friction_slip.size() > 0) return p.friction_slip.segment<2>(2 * i);
   return p.delta_free.segment<2>(p.n_effector_rows + p.n_actuators + 3 * i + 1);
@@ -58,8 +59,8 @@ void compute_slip_directions(const Problem& p, Workspace& ws) {
   for (Index i = 0; i < nc; ++i) {
     const Eigen::Vector2d slip = reference_slip(p, i);
     const double norm = slip.norm();
-    ws.slip_direction.segment<2>(2 * i) = norm > 1e-12 * largest && norm > 0 ? Eigen::Vector2d(slip / norm)
-                                                                              : Eigen::Vector2d(1.0, 0.0);
+    ws.slip_direction.segment<2>(2 * i) =
+        norm > 1e-12 * largest && norm > 0 ? Eigen::Vector2d(slip / norm) : Eigen::Vector2d(1.0, 0.0);
   }
 }
 
@@ -177,7 +178,8 @@ void set_contact_bounds(const Problem& problem, Index i, ContactBounds kind, Wor
     ws.qp.c_lower[face] = ws.qp.c_upper[face] = 0.0;    // λd = −μ λn (forward), +μ λn (back)
     ws.qp.c_lower[r + 4] = ws.qp.c_upper[r + 4] = 0.0;  // λe = 0
     // δd ≥ 0 (forward), ≤ 0 (back): D against −d · δt,free
-    const double free_d = ws.slip_direction.segment<2>(2 * i).dot(problem.delta_free.segment<2>(ne + na + 3 * i + 1));
+    const double free_d =
+        ws.slip_direction.segment<2>(2 * i).dot(problem.delta_free.segment<2>(ne + na + 3 * i + 1));
     (back ? ws.qp.c_upper : ws.qp.c_lower)[r + 5] = -free_d;
   }
 }
@@ -187,10 +189,10 @@ void set_contact_modes(const Problem& problem, const std::vector<std::uint8_t>& 
   for (Index i = 0; i < problem.n_contacts; ++i) {
     const std::uint8_t m = modes[static_cast<std::size_t>(i)];
     set_contact_bounds(problem, i,
-                       m == kSticking       ? ContactBounds::sticking
-                       : m == kSliding      ? ContactBounds::sliding
-                       : m == kSlidingBack  ? ContactBounds::sliding_back
-                                            : ContactBounds::inactive,
+                       m == kSticking      ? ContactBounds::sticking
+                       : m == kSliding     ? ContactBounds::sliding
+                       : m == kSlidingBack ? ContactBounds::sliding_back
+                                           : ContactBounds::inactive,
                        ws);
   }
 }

@@ -20,11 +20,11 @@ void prepare_pieces(const Problem& problem, Workspace& workspace);
 
 /// The bounds of one contact in a piece: a mode, or the convex hull of all.
 enum class ContactBounds : std::uint8_t {
-  inactive,  ///< λ = 0, δn ≥ 0
-  sticking,  ///< λn ≥ 0, δ = 0; with friction also the pyramid |λd| ≤ μ λn, |λe| ≤ μ λn
-  sliding,   ///< friction only: λn ≥ 0, δn = 0, λd = −μ λn, λe = 0, δd ≥ 0
+  inactive,      ///< λ = 0, δn ≥ 0
+  sticking,      ///< λn ≥ 0, δ = 0; with friction also the pyramid |λd| ≤ μ λn, |λe| ≤ μ λn
+  sliding,       ///< friction only: λn ≥ 0, δn = 0, λd = −μ λn, λe = 0, δd ≥ 0
   sliding_back,  ///< friction only: λn ≥ 0, δn = 0, λd = +μ λn, λe = 0, δd ≤ 0
-  relaxed,   ///< λn ≥ 0, δn ≥ 0, λt and δt free, no pyramid (holds every mode's set)
+  relaxed,       ///< λn ≥ 0, δn ≥ 0, λt and δt free, no pyramid (holds every mode's set)
 };
 
 /// Friction rows per contact (with friction): F1 = λd + μ λn, F2 = μ λn − λd, F3 = μ λn − λe,

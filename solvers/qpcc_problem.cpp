@@ -71,13 +71,17 @@ void validate(const Problem& p) {
       [] { return "a finite ε_c ≥ 0"; }, [&] { return std::to_string(p.contact_energy_weight); });
   expect(!p.min_total_normal_force || std::isfinite(*p.min_total_normal_force), "min_total_normal_force",
          [] { return "a finite number or none"; }, [] { return "a NaN or infinity"; });
-  expect(!p.friction_coefficient || (std::isfinite(*p.friction_coefficient) && *p.friction_coefficient > 0),
-         "friction_coefficient", [] { return "a finite μ > 0 or none"; },
-         [&] { return std::to_string(*p.friction_coefficient); });
-  expect(p.friction_slip.size() == 0 || p.friction_slip.size() == 2 * p.n_contacts, "friction_slip",
-         [&] { return str(2 * p.n_contacts) + " numbers (2 nc) or none"; }, [&] { return str(p.friction_slip.size()); });
-  expect(p.friction_slip.allFinite(), "friction_slip", [] { return "finite entries"; },
-         [] { return "a NaN or infinity"; });
+  expect(
+      !p.friction_coefficient || (std::isfinite(*p.friction_coefficient) && *p.friction_coefficient > 0),
+      "friction_coefficient", [] { return "a finite μ > 0 or none"; },
+      [&] { return std::to_string(*p.friction_coefficient); });
+  expect(
+      p.friction_slip.size() == 0 || p.friction_slip.size() == 2 * p.n_contacts, "friction_slip",
+      [&] { return str(2 * p.n_contacts) + " numbers (2 nc) or none"; },
+      [&] { return str(p.friction_slip.size()); });
+  expect(
+      p.friction_slip.allFinite(), "friction_slip", [] { return "finite entries"; },
+      [] { return "a NaN or infinity"; });
 }
 
 namespace {

@@ -5,7 +5,8 @@
 /// terms. Independent of the FEM: the simulation fills it from its W_ij blocks.
 ///
 /// Variables λ = [λa; λc], λc = (λn, λt1, λt2) per contact. Minimise
-///     f(λ) = ½ Σ_i w_i (δe,i)² + ½ ε λaᵀ Waa λa,   δ = W_{·,x} λ + δ_free   (x: actuator and contact columns)
+///     f(λ) = ½ Σ_i w_i (δe,i)² + ½ ε λaᵀ Waa λa,   δ = W_{·,x} λ + δ_free   (x: actuator and contact
+///     columns)
 /// subject to the actuator force and displacement bounds, Σ λn ≥ λc,min (optional), and per contact
 /// either inactive (λn = λt = 0, δn ≥ 0) or sticking (λn ≥ 0, δn = δt1 = δt2 = 0).
 ///
@@ -31,8 +32,9 @@ using Index = Eigen::Index;
 /// A contact's mode in a QP piece (Result::sticking and the warm start hold these values).
 inline constexpr std::uint8_t kInactive = 0;  ///< λ = 0, δn ≥ 0
 inline constexpr std::uint8_t kSticking = 1;  ///< λn ≥ 0, δ = 0 (and λ in the friction pyramid with friction)
-inline constexpr std::uint8_t kSliding = 2;   ///< friction only: λn ≥ 0, δn = 0, λd = −μ λn, λe = 0, δd ≥ 0
-inline constexpr std::uint8_t kSlidingBack = 3;  ///< friction only: λn ≥ 0, δn = 0, λd = +μ λn, λe = 0, δd ≤ 0
+inline constexpr std::uint8_t kSliding = 2;  ///< friction only: λn ≥ 0, δn = 0, λd = −μ λn, λe = 0, δd ≥ 0
+inline constexpr std::uint8_t kSlidingBack =
+    3;  ///< friction only: λn ≥ 0, δn = 0, λd = +μ λn, λe = 0, δd ≤ 0
 
 /// Limits of one actuator; an empty optional is no bound. Per-step variation limits are folded in by the
 /// caller.

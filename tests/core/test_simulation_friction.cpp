@@ -28,9 +28,9 @@ constexpr int kSteps = 30;           // of dt = 0.01 s
 constexpr double kDt = 0.01;
 
 struct Outcome {
-  double downhill = 0.0;  ///< the barycentre's displacement down the slope after kSteps, mm
-  int sliding_steps = 0;  ///< steps with a sliding contact
-  bool all_solved = true; ///< every step's QPCC solved (no fallback)
+  double downhill = 0.0;   ///< the barycentre's displacement down the slope after kSteps, mm
+  int sliding_steps = 0;   ///< steps with a sliding contact
+  bool all_solved = true;  ///< every step's QPCC solved (no fallback)
 };
 
 /// A 20 × 10 × 20 mm block (E = 200 kPa, ν = 0.3, 10 g) resting on its bottom face on the slope, its bottom
@@ -59,7 +59,8 @@ Outcome run_block(std::optional<double> mu) {
   const Vec3 start = mesh.V.colwise().mean().transpose();
 
   const qpcc::PivotingSolver solver;
-  Simulation sim(scene, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
+  Simulation sim(
+      scene, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
   Outcome out;
   for (int k = 0; k < kSteps; ++k) {
     const StepRecord r = sim.step();

@@ -122,7 +122,8 @@ TEST(QpccFallback, WhenTheFallbackFailsTooNoContactForceIsApplied) {
 /// without a feasible mode); solves the others with the pivoting solver.
 class FailsWithFriction final : public qpcc::Solver {
  public:
-  void solve(const qpcc::Problem& p, const qpcc::Settings& s, qpcc::Workspace& ws, qpcc::Result& r) const override {
+  void solve(const qpcc::Problem& p, const qpcc::Settings& s, qpcc::Workspace& ws,
+             qpcc::Result& r) const override {
     if (!p.has_friction()) {
       qpcc::PivotingSolver().solve(p, s, ws, r);
       return;
@@ -143,7 +144,8 @@ TEST(QpccFallback, WithFrictionTheContactsFallBackToStickingBeforeNoForce) {
   Scene& s = robot->scene();
   s.control.friction_coefficient = 1.0;
   const FailsWithFriction solver;
-  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
+  Simulation sim(
+      s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
   for (int k = 1; k <= 3; ++k) {
     robot->update_targets(k, k * s.dt);
     const StepRecord r = sim.step();

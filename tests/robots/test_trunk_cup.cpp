@@ -126,8 +126,8 @@ TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
 
 // The QPCC's friction variant (solvers/README.md): Coulomb friction μ = 1 instead of the paper's sticking
 // contacts, whose tangential force is unbounded. Measured (2026-12-23): held, com 0.82 ± 0.44 mm and
-// orientation 1.17 ± 0.82°, every QPCC solved; at μ = 0.5 and 0.7 the cup slides off the trunk. Bars: the paper's
-// Table I (1.34 mm, 2.21°). ~8 s in Release: skipped under the sanitizers (the friction tests of
+// orientation 1.17 ± 0.82°, every QPCC solved; at μ = 0.5 and 0.7 the cup slides off the trunk. Bars: the
+// paper's Table I (1.34 mm, 2.21°). ~8 s in Release: skipped under the sanitizers (the friction tests of
 // tests/core and tests/solvers cover the loop and the solver).
 TEST(TrunkCupRobot, HoldsAndTiltsTheCupWithCoulombFriction) {
   if (softinv::testing::kAddressSanitizer)

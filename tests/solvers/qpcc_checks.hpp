@@ -22,12 +22,14 @@ inline constexpr double kFeasTol = 1e-6;
 inline Eigen::Vector2d slip_direction(const Problem& p, Index i) {
   const Index c0 = p.n_effector_rows + p.n_actuators;
   const auto reference = [&](Index k) -> Eigen::Vector2d {
-    return p.friction_slip.size() ? p.friction_slip.segment<2>(2 * k) : p.delta_free.segment<2>(c0 + 3 * k + 1);
+    return p.friction_slip.size() ? p.friction_slip.segment<2>(2 * k)
+                                  : p.delta_free.segment<2>(c0 + 3 * k + 1);
   };
   double largest = 0.0;
   for (Index k = 0; k < p.n_contacts; ++k) largest = std::max(largest, reference(k).norm());
   const Eigen::Vector2d slip = reference(i);
-  return slip.norm() > 1e-12 * largest && slip.norm() > 0 ? Eigen::Vector2d(slip.normalized()) : Eigen::Vector2d(1, 0);
+  return slip.norm() > 1e-12 * largest && slip.norm() > 0 ? Eigen::Vector2d(slip.normalized())
+                                                          : Eigen::Vector2d(1, 0);
 }
 
 /// With friction: a sticking contact's force in the pyramid |λd| ≤ μ λn, |λe| ≤ μ λn; a sliding one's
@@ -40,13 +42,16 @@ inline void expect_friction_mode(const Problem& p, const Result& r, Index i, dou
   const double ln = r.lambda[na + 3 * i];
   const Eigen::Vector2d lt = r.lambda.segment<2>(na + 3 * i + 1), dt = r.delta.segment<2>(c0 + 3 * i + 1);
   if (r.sticking[static_cast<std::size_t>(i)] == kSticking) {
-    EXPECT_LT(std::abs(d.dot(lt)), mu * ln + kFeasTol * ls) << where << " contact " << i << " outside the pyramid";
-    EXPECT_LT(std::abs(e.dot(lt)), mu * ln + kFeasTol * ls) << where << " contact " << i << " outside the pyramid";
+    EXPECT_LT(std::abs(d.dot(lt)), mu * ln + kFeasTol * ls)
+        << where << " contact " << i << " outside the pyramid";
+    EXPECT_LT(std::abs(e.dot(lt)), mu * ln + kFeasTol * ls)
+        << where << " contact " << i << " outside the pyramid";
   } else {
     const double sign = r.sticking[static_cast<std::size_t>(i)] == kSliding ? 1.0 : -1.0;
     EXPECT_NEAR(d.dot(lt), -sign * mu * ln, kFeasTol * ls) << where << " contact " << i << " sliding";
     EXPECT_NEAR(e.dot(lt), 0.0, kFeasTol * ls) << where << " contact " << i << " sliding";
-    EXPECT_GT(sign * d.dot(dt), -kFeasTol * ds) << where << " contact " << i << " slides against its friction";
+    EXPECT_GT(sign * d.dot(dt), -kFeasTol * ds)
+        << where << " contact " << i << " slides against its friction";
   }
 }
 
@@ -61,7 +66,8 @@ inline void expect_feasible(const Problem& p, const Result& r, const std::string
     const auto lam = r.lambda.segment<3>(na + 3 * i);
     const auto del = r.delta.segment<3>(c0 + 3 * i);
     const std::uint8_t mode = r.sticking[static_cast<std::size_t>(i)];
-    ASSERT_TRUE(mode == kInactive || mode == kSticking || ((mode == kSliding || mode == kSlidingBack) && p.has_friction()))
+    ASSERT_TRUE(mode == kInactive || mode == kSticking ||
+                ((mode == kSliding || mode == kSlidingBack) && p.has_friction()))
         << where;
     if (mode == kSticking) {
       EXPECT_GT(lam[0], -kFeasTol * ls) << where << " contact " << i;

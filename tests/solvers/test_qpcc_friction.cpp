@@ -15,8 +15,8 @@
 #include "solvers/branch_and_bound.hpp"
 #include "solvers/enumerate.hpp"
 #include "solvers/pivoting.hpp"
-#include "tests/solvers/qpcc_checks.hpp"
 #include "solvers/random_qpcc.hpp"
+#include "tests/solvers/qpcc_checks.hpp"
 
 namespace qpcc_friction_test {
 namespace {
@@ -113,8 +113,8 @@ Problem random_problem(Index nc, std::uint64_t seed, double mu) {
 // 4^nc pieces (enumerate); the comparison allows the QPs' 1e-6 relative. Both are checked against every
 // mode's conditions. That the pivoting solver also finds the global optimum on most instances, and uses the
 // sliding mode on some, is counted so that the test fails if the variant never slides or is mostly
-// suboptimal (measured: 95 of the 96 instances feasible, 88 of them solved to the global optimum, 54 with a sliding
-// contact).
+// suboptimal (measured: 95 of the 96 instances feasible, 88 of them solved to the global optimum, 54 with a
+// sliding contact).
 TEST(QpccFriction, PivotingIsFeasibleAndNeverBelowTheGlobalOptimumOnRandomProblems) {
   const softinv::qpcc::PivotingSolver pivoting;
   const softinv::qpcc::EnumerateSolver enumerate;
@@ -123,8 +123,8 @@ TEST(QpccFriction, PivotingIsFeasibleAndNeverBelowTheGlobalOptimumOnRandomProble
     for (Index nc = 1; nc <= 4; ++nc) {
       for (std::uint64_t seed = 0; seed < 8; ++seed) {
         const Problem p = random_problem(nc, seed, mu);
-        const std::string where = "μ " + std::to_string(mu) + " nc " + std::to_string(nc) + " seed " +
-                                  std::to_string(seed);
+        const std::string where =
+            "μ " + std::to_string(mu) + " nc " + std::to_string(nc) + " seed " + std::to_string(seed);
         const Result best = solve(enumerate, p);
         const Result r = solve(pivoting, p);
         if (best.status != Status::solved) {
@@ -172,15 +172,16 @@ TEST(QpccFriction, WarmStartAcrossStepsKeepsTheModesFeasible) {
 
 TEST(QpccFriction, BadCoefficientsAndUnsupportedVariantsAreRefused) {
   const softinv::qpcc::PivotingSolver pivoting;
-  for (const double mu : {0.0, -0.5, std::numeric_limits<double>::quiet_NaN(),
-                          std::numeric_limits<double>::infinity()}) {
+  for (const double mu :
+       {0.0, -0.5, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     Workspace ws;
     Result r;
     try {
       pivoting.solve(one_contact(mu), {}, ws, r);
       ADD_FAILURE() << "μ " << mu << " accepted";
     } catch (const softinv::InvalidArgument& e) {
-      EXPECT_NE(std::string(e.what()).find("friction_coefficient: expected a finite μ > 0"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("friction_coefficient: expected a finite μ > 0"),
+                std::string::npos)
           << e.what();
     }
   }
@@ -190,7 +191,8 @@ TEST(QpccFriction, BadCoefficientsAndUnsupportedVariantsAreRefused) {
     softinv::qpcc::BranchAndBoundSolver().solve(one_contact(1.0), {}, ws, r);
     ADD_FAILURE() << "branch and bound accepted friction";
   } catch (const softinv::InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("friction_coefficient: expected none"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("friction_coefficient: expected none"), std::string::npos)
+        << e.what();
   }
 }
 
