@@ -457,8 +457,10 @@ void PivotingSolver::solve(const Problem& problem, const Settings& settings, Wor
   reset_result(result);
   prepare_pieces(problem, ws);
   const auto nc = static_cast<std::size_t>(problem.n_contacts);
-  ws.candidates.reserve(nc);  // capacities for every later solve of this size: no allocation then
-  ws.visited_modes.reserve((static_cast<std::size_t>(std::max(settings.max_pivots, 0)) + 3) * ((nc + 63) / 64));
+  // Capacities for every later solve of this size, no allocation then: up to three candidates a contact, and
+  // keys of 2 bits a contact.
+  ws.candidates.reserve(3 * nc);
+  ws.visited_modes.reserve((static_cast<std::size_t>(std::max(settings.max_pivots, 0)) + 3) * ((2 * nc + 63) / 64));
   const bool warm = settings.warm_start && ws.has_previous;
   ws.start_budget(start, settings.max_time_ms);
   attempt(problem, settings, ws, result, warm);
