@@ -1,5 +1,5 @@
 /// @file test_qpcc_alloc.cpp
-/// A warm QPCC solve of a problem of unchanged size allocates nothing (issue 4). This file replaces the
+/// A warm QPCC solve of a problem of unchanged size allocates nothing (issue 4), the friction variant too. This file replaces the
 /// C allocator entry points of the test executable (malloc, calloc, realloc, the aligned ones: Eigen's
 /// and operator new's heap memory all comes from them) by counting wrappers around glibc's; counting
 /// is armed only around the solves under test. Under AddressSanitizer, which owns malloc, the test is
@@ -80,9 +80,10 @@ TEST(QpccAllocation, WarmSolveOfAnUnchangedSizeAllocatesNothing) {
     ASSERT_GT(g_allocations, 0);
   }
   const softinv::qpcc::PivotingSolver solver;
-  for (int k = 0; k < softinv::qpcc::kPaperShapeCount; ++k) {  // the benchmark's sizes
-    const softinv::qpcc::RandomProblemShape shape = softinv::qpcc::paper_shape(k);
-    const Problem base = softinv::qpcc::random_problem(shape, 9000);
+  for (int k = 0; k < 2 * softinv::qpcc::kPaperShapeCount; ++k) {  // the benchmark's sizes, then with friction
+    const softinv::qpcc::RandomProblemShape shape = softinv::qpcc::paper_shape(k % softinv::qpcc::kPaperShapeCount);
+    Problem base = softinv::qpcc::random_problem(shape, 9000);
+    if (k >= softinv::qpcc::kPaperShapeCount) base.friction_coefficient = 0.5;
     Problem p = base;
     softinv::qpcc::Workspace ws;
     softinv::qpcc::Result r;
@@ -96,7 +97,8 @@ TEST(QpccAllocation, WarmSolveOfAnUnchangedSizeAllocatesNothing) {
       g_armed = true;
       solver.solve(p, {}, ws, r);
       g_armed = false;
-      const std::string where = std::to_string(3 * shape.n_contacts) + " contact variables, step " + std::to_string(step);
+      const std::string where = std::to_string(3 * shape.n_contacts) + " contact variables" +
+                                (p.has_friction() ? " with friction" : "") + ", step " + std::to_string(step);
       EXPECT_EQ(r.status, softinv::qpcc::Status::solved) << where;
       EXPECT_EQ(g_allocations, 0) << where;
     }
