@@ -104,11 +104,9 @@ std::optional<WarmStart> read_warm_start(const Reader& rd, const json& j, const 
   if (w.contains("sliding")) {  // friction only; absent in files without it
     const json& sl = w.at("sliding");
     if (!sl.is_array() || static_cast<Index>(sl.size()) != p.n_contacts) {
-      rd.fail("warm_start.sliding", "expected " + std::to_string(p.n_contacts) + " booleans");
+      rd.fail("warm_start.sliding", "expected " + std::to_string(p.n_contacts) + " numbers (0, 1 or -1)");
     }
     for (std::size_t i = 0; i < sl.size(); ++i) {
-      if (!sl[i].is_boolean())
-        rd.fail("warm_start.sliding", "expected booleans, got " + std::string(sl[i].type_name()));
       if (!sl[i].is_number_integer() && !sl[i].is_boolean()) {
         rd.fail("warm_start.sliding",
                 "expected 0, 1 (forward) or -1 (back), got " + std::string(sl[i].type_name()));

@@ -71,6 +71,33 @@ TEST(QpccJson, ProblemRoundTripsExactly) {
   EXPECT_EQ(softinv::qpcc::problem_to_json(q, file.warm_start), softinv::qpcc::problem_to_json(p, w));
 }
 
+TEST(QpccJson, FrictionRoundTrips) {
+  // μ, the reference slips and a warm start with a contact sliding back: written and read back the same.
+  Problem p = sample();
+  p.friction_coefficient = 0.6;
+  p.friction_slip = Eigen::Vector4d(0.5, -0.25, 0.0, 1.0);
+  softinv::qpcc::WarmStart w{Eigen::VectorXd::LinSpaced(8, 0.0, 0.7),
+                             {softinv::qpcc::kSlidingBack, softinv::qpcc::kSticking}};
+  const std::string path = temp_path("friction.json");
+  softinv::qpcc::write_problem_file(path, p, w);
+  const auto file = softinv::qpcc::read_problem_file(path);
+  std::remove(path.c_str());
+  EXPECT_EQ(file.problem.friction_coefficient, p.friction_coefficient);
+  EXPECT_EQ(file.problem.friction_slip, p.friction_slip);
+  ASSERT_TRUE(file.warm_start.has_value());
+  EXPECT_EQ(file.warm_start->sticking, w.sticking);
+  // Without μ a sliding warm start is refused, naming the field.
+  nlohmann::json j = softinv::qpcc::problem_to_json(p, w);
+  j["friction_coefficient"] = nullptr;
+  j.erase("friction_slip");
+  try {
+    (void)softinv::qpcc::problem_from_json(j, "friction.json");
+    ADD_FAILURE() << "a sliding warm start without friction was accepted";
+  } catch (const softinv::ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("warm_start.sliding"), std::string::npos) << e.what();
+  }
+}
+
 TEST(QpccJson, ResultHasTheDocumentedFields) {
   const Problem p = sample();
   softinv::qpcc::Workspace ws;
