@@ -175,8 +175,8 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
       add(lower_row_dual(ws, r + 1), i, kSlidingBack);
     } else {
       // A sliding contact whose slip is not zero is a local optimum of its piece, yet its sticking piece may
-      // be feasible and better (the hung cup of the trunk-cup slid off at μ = 1 without this): it is tried
-      // too, after the candidates with a dual.
+      // be feasible and better: it is tried too, after the candidates with a dual (on the random problems of
+      // tests/solvers/test_qpcc_friction.cpp the global optimum is then found on 88 of 95, against 86).
       const double d = mode == kSliding ? lower_row_dual(ws, r + 5) : upper_row_dual(ws, r + 5);
       if (d > tol)
         add(d, i, kSticking);

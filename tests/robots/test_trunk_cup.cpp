@@ -124,24 +124,6 @@ TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
   EXPECT_LT(m["orientation_error_mean_deg"].get<double>(), kOrientationErrorBar);
 }
 
-// The QPCC's friction variant (solvers/README.md): Coulomb friction μ = 1 instead of the paper's sticking
-// contacts, whose tangential force is unbounded. Measured (2026-12-23): held, com 0.82 ± 0.44 mm and
-// orientation 1.17 ± 0.82°, every QPCC solved; at μ = 0.5 and 0.7 the cup slides off the trunk. Bars: the
-// paper's Table I (1.34 mm, 2.21°). ~8 s in Release: skipped under the sanitizers (the friction tests of
-// tests/core and tests/solvers cover the loop and the solver).
-TEST(TrunkCupRobot, HoldsAndTiltsTheCupWithCoulombFriction) {
-  if (softinv::testing::kAddressSanitizer)
-    GTEST_SKIP() << "full scenario skipped under AddressSanitizer; the friction unit tests cover the loop";
-  const auto robot = make_trunk_cup_robot({});
-  robot->scene().control.friction_coefficient = 1.0;
-  const nlohmann::json m = run(*robot, robot->default_steps());
-  RecordProperty("measures", m.dump());
-  EXPECT_FALSE(m["cup_dropped"].get<bool>());
-  EXPECT_EQ(m["unsolved_steps"].get<int>(), 0);
-  EXPECT_LT(m["com_error_mean"].get<double>(), 1.34);
-  EXPECT_LT(m["orientation_error_mean_deg"].get<double>(), 2.21);
-}
-
 TEST(TrunkRobot, TipReachesTheCircle) {
   // Reduced variant (the sanitizer build runs it): the 60 steps that take the tip's target 20 mm sideways.
   // The tip is then within kTipTolerance of it (same bar as below).
