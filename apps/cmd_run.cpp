@@ -28,6 +28,7 @@ struct RunCommandOptions {
   double contact_spacing = -1.0;
   double contact_energy_weight = 0.0;
   double friction = 0.0;
+  bool no_slip = false;
   std::string out = "run-out";
   int dump_qpcc = -1;
   int frame_every = 1;
@@ -80,6 +81,7 @@ void run_command(const RunCommandOptions& o) {
   if (o.dt > 0.0) robot->scene().dt = o.dt;
   robot->scene().control.contact_energy_weight = o.contact_energy_weight;
   if (o.friction > 0.0) robot->scene().control.friction_coefficient = o.friction;
+  robot->scene().control.friction_sliding = !o.no_slip;
   robots::RunOptions run;
   run.backend = parse_backend_kind(o.backend);
   run.solver = o.solver;
@@ -126,6 +128,9 @@ void add_run_command(CLI::App& app) {
          "sliding (0: the paper's sticking-or-inactive contacts)")
       ->check(CLI::Range(0.0, 1e3))
       ->capture_default_str();
+  cmd->add_flag("--no-slip", o->no_slip,
+                "with --friction: the QPCC may not let a contact slide; it sticks within the friction pyramid or "
+                "is inactive, so the actuation keeps a grasp from slipping");
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--dump-qpcc", o->dump_qpcc, "write the QPCC of this step (softinv-qpcc-1)");
   cmd->add_option("--frame-every", o->frame_every, "VTU frame every N steps (0: none)")->capture_default_str();

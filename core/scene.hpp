@@ -54,6 +54,7 @@ struct ControlSettings {
   /// Coulomb friction μ of every contact (the QPCC's friction variant, qpcc::Problem): sticking within the
   /// friction pyramid or sliding along the free slip. None: the paper's sticking-or-inactive contacts.
   std::optional<double> friction_coefficient;
+  bool friction_sliding = true;  ///< with friction: false keeps every closed contact sticking (qpcc::Problem)
 };
 
 /// At which positions the collision models look for contacts. The contact rows (gaps, δ_free) are always

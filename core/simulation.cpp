@@ -288,6 +288,7 @@ void Simulation::fill_problem(StepRecord& r) {
   problem_.contact_energy_weight = scene_.control.contact_energy_weight;
   problem_.min_total_normal_force = contacts_.empty() ? std::nullopt : scene_.control.min_total_normal_force;
   problem_.friction_coefficient = scene_.control.friction_coefficient;
+  problem_.friction_sliding = scene_.control.friction_sliding;
   problem_.friction_slip.resize(0);
   if (problem_.friction_coefficient && problem_.n_contacts > 0 &&
       applied_actuation_.size() == problem_.n_actuators) {

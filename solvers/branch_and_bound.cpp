@@ -127,11 +127,11 @@ void run_search(const Problem& p, const Settings& s, Workspace& ws, Result& resu
 void BranchAndBoundSolver::solve(const Problem& problem, const Settings& settings, Workspace& ws,
                                  Result& result) const {
   const auto start = std::chrono::steady_clock::now();
-  if (problem.has_friction()) {
+  if (problem.has_sliding()) {
     throw InvalidArgument(
-        "qpcc branch_and_bound: friction_coefficient: expected none (its branching has two modes "
-        "a contact), got " +
-        std::to_string(*problem.friction_coefficient) + "; use the pivoting or enumerate solver");
+        "qpcc branch_and_bound: friction_sliding: expected false with a friction coefficient (its branching "
+        "has two modes a contact: sticking within the pyramid, inactive), got true; use the pivoting or "
+        "enumerate solver");
   }
   Settings seed = settings;
   seed.release_infeasible_displacement = false;

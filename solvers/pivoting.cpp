@@ -125,7 +125,7 @@ void initialise(const Problem& p, const Settings& s, Workspace& ws, Result& resu
   const GaussSeidelStats gs = gauss_seidel_contacts(p, ws.actuation, ws.lambda_c, ws.modes, s.gauss_seidel_sweeps,
                                                     s.gauss_seidel_tolerance, ws.contact_inverse);
   result.gauss_seidel_sweeps += gs.sweeps;
-  if (p.has_friction()) slide_beyond_pyramid(p, ws);
+  if (p.has_sliding()) slide_beyond_pyramid(p, ws);
   set_contact_modes(p, ws.modes, ws);
   start_point(ws, warm);
 }
@@ -168,7 +168,7 @@ void collect_candidates(const Problem& p, const Settings& s, const Workspace& ws
       continue;
     }
     if (q.bound_state[static_cast<std::size_t>(col)] == qp::Active::lower) add(q.z[col], i, kInactive);
-    if (!p.has_friction()) continue;
+    if (!p.has_sliding()) continue;
     const Index r = friction_row(na, nc, i);
     if (mode == kSticking) {
       add(lower_row_dual(ws, r), i, kSliding);
@@ -233,8 +233,9 @@ std::pair<double, std::uint8_t> violation_of(const Problem& p, const Workspace& 
   double v = rows_violation(ws, na + 1 + 3 * i, 3, x_norm);
   if (mode == kInactive) return {v, kSticking};
   v = std::max(v, -ws.qp_result.x[na + 3 * i] / x_norm);
-  if (!p.has_friction()) return {v, kInactive};
   const Index r = friction_row(na, p.n_contacts, i);
+  if (p.has_friction() && !p.has_sliding()) v = std::max(v, rows_violation(ws, r, 4, x_norm));  // the pyramid
+  if (!p.has_sliding()) return {v, kInactive};
   if (mode == kSticking) {
     const double forward = rows_violation(ws, r, 1, x_norm), back = rows_violation(ws, r + 1, 1, x_norm);
     const double cone = std::max(rows_violation(ws, r, 4, x_norm), 0.0);

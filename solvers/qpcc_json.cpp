@@ -113,7 +113,7 @@ std::optional<WarmStart> read_warm_start(const Reader& rd, const json& j, const 
       }
       const int dir = sl[i].is_boolean() ? (sl[i].get<bool>() ? 1 : 0) : sl[i].get<int>();
       if (dir == 0) continue;
-      if (!p.has_friction() || ws.sticking[i] != kInactive || (dir != 1 && dir != -1)) {
+      if (!p.has_sliding() || ws.sticking[i] != kInactive || (dir != 1 && dir != -1)) {
         rd.fail("warm_start.sliding",
                 "expected ±1 only with friction and on a contact that is not also sticking");
       }
@@ -185,6 +185,10 @@ ProblemFile problem_from_json(const json& j, const std::string& source) {
   p.min_total_normal_force = rd.number_or_null(rd.at("min_total_normal_force"), "min_total_normal_force");
   if (j.contains("friction_coefficient"))  // absent in files written before the friction variant: none
     p.friction_coefficient = rd.number_or_null(rd.at("friction_coefficient"), "friction_coefficient");
+  if (j.contains("friction_sliding")) {
+    if (!j.at("friction_sliding").is_boolean()) rd.fail("friction_sliding", "expected a boolean");
+    p.friction_sliding = j.at("friction_sliding").get<bool>();
+  }
   if (j.contains("friction_slip") && !j.at("friction_slip").is_null())
     p.friction_slip = rd.vector(rd.at("friction_slip"), "friction_slip", 2 * p.n_contacts);
   try {
@@ -231,6 +235,7 @@ json problem_to_json(const Problem& p, const std::optional<WarmStart>& warm_star
   j["contact_energy_weight"] = effective_contact_energy_weight(p);
   j["min_total_normal_force"] = number_or_null(p.min_total_normal_force);
   j["friction_coefficient"] = number_or_null(p.friction_coefficient);
+  if (p.has_friction()) j["friction_sliding"] = p.friction_sliding;
   if (p.friction_slip.size()) j["friction_slip"] = vector_json(p.friction_slip);
   if (warm_start) {
     j["warm_start"] = {{"lambda", vector_json(warm_start->lambda)},

@@ -75,9 +75,15 @@ struct Problem {
   /// carries no tension, so its own slip can point anywhere (the trunk uncurls by several mm a step).
   Eigen::VectorXd friction_slip;
 
+  /// With friction: whether a contact may slide (the two sliding modes). False: it sticks within the
+  /// pyramid or is inactive, so the actuation found keeps every closed contact from slipping (a grasp that
+  /// must hold).
+  bool friction_sliding = true;
+
   [[nodiscard]] bool has_friction() const { return friction_coefficient.has_value(); }
-  /// The modes a contact can take: 2, or 4 with friction.
-  [[nodiscard]] int n_modes() const { return has_friction() ? 4 : 2; }
+  [[nodiscard]] bool has_sliding() const { return has_friction() && friction_sliding; }
+  /// The modes a contact can take: 2, or 4 with friction and sliding.
+  [[nodiscard]] int n_modes() const { return has_sliding() ? 4 : 2; }
 
   [[nodiscard]] Index size() const { return n_effector_rows + n_actuators + 3 * n_contacts; }
   [[nodiscard]] Index n_variables() const { return n_actuators + 3 * n_contacts; }

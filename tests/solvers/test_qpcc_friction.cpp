@@ -170,6 +170,54 @@ TEST(QpccFriction, WarmStartAcrossStepsKeepsTheModesFeasible) {
   }
 }
 
+// Without the sliding modes (Problem::friction_sliding = false) a contact sticks within the pyramid or is
+// inactive: the one contact above is then infeasible for μ < 2 (proved by enumerate and branch and bound) and
+// sticks for μ > 2; on random problems branch and bound's optimum equals enumerate's, and the pivoting point
+// is never below it (measured: 13 of the 24 feasible).
+TEST(QpccFriction, WithoutSlidingAContactSticksInsideThePyramidOrNot) {
+  const softinv::qpcc::PivotingSolver pivoting;
+  const softinv::qpcc::EnumerateSolver enumerate;
+  const softinv::qpcc::BranchAndBoundSolver bnb;
+  for (const double mu : {1.0, 3.0}) {
+    Problem p = one_contact(mu);
+    p.friction_sliding = false;
+    for (const softinv::qpcc::Solver* solver : {static_cast<const softinv::qpcc::Solver*>(&pivoting),
+                                                static_cast<const softinv::qpcc::Solver*>(&enumerate),
+                                                static_cast<const softinv::qpcc::Solver*>(&bnb)}) {
+      const Result r = solve(*solver, p);
+      if (mu < 2.0) {
+        EXPECT_EQ(r.status, Status::infeasible) << solver->name() << " μ " << mu;
+      } else {
+        ASSERT_EQ(r.status, Status::solved) << solver->name() << " μ " << mu;
+        EXPECT_EQ(r.sticking[0], kSticking) << solver->name();
+      }
+    }
+  }
+  int compared = 0;
+  for (Index nc = 1; nc <= 4; ++nc) {
+    for (std::uint64_t seed = 0; seed < 6; ++seed) {
+      Problem p = random_problem(nc, seed, 0.6);
+      p.friction_sliding = false;
+      const std::string where = "nc " + std::to_string(nc) + " seed " + std::to_string(seed);
+      const Result best = solve(enumerate, p);
+      const Result proof = solve(bnb, p);
+      const Result r = solve(pivoting, p);
+      EXPECT_EQ(proof.status == Status::solved, best.status == Status::solved) << where;
+      if (best.status != Status::solved || proof.status != Status::solved) continue;
+      ++compared;
+      softinv::qpcc::testing::expect_feasible(p, best, where + " (enumerate)");
+      softinv::qpcc::testing::expect_feasible(p, proof, where + " (branch and bound)");
+      const double scale = std::max(1.0, std::abs(best.objective));
+      EXPECT_NEAR(proof.objective, best.objective, 1e-6 * scale) << where;
+      if (r.status == Status::solved) {
+        softinv::qpcc::testing::expect_feasible(p, r, where + " (pivoting)");
+        EXPECT_GE(r.objective, best.objective - 1e-6 * scale) << where;
+      }
+    }
+  }
+  EXPECT_GE(compared, 12);
+}
+
 TEST(QpccFriction, BadCoefficientsAndUnsupportedVariantsAreRefused) {
   const softinv::qpcc::PivotingSolver pivoting;
   for (const double mu :
@@ -191,7 +239,7 @@ TEST(QpccFriction, BadCoefficientsAndUnsupportedVariantsAreRefused) {
     softinv::qpcc::BranchAndBoundSolver().solve(one_contact(1.0), {}, ws, r);
     ADD_FAILURE() << "branch and bound accepted friction";
   } catch (const softinv::InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("friction_coefficient: expected none"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("friction_sliding: expected false"), std::string::npos)
         << e.what();
   }
 }
