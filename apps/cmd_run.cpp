@@ -128,9 +128,10 @@ void add_run_command(CLI::App& app) {
          "sliding (0: the paper's sticking-or-inactive contacts)")
       ->check(CLI::Range(0.0, 1e3))
       ->capture_default_str();
-  cmd->add_flag("--no-slip", o->no_slip,
-                "with --friction: the QPCC may not let a contact slide; it sticks within the friction pyramid or "
-                "is inactive, so the actuation keeps a grasp from slipping");
+  cmd->add_flag(
+      "--no-slip", o->no_slip,
+      "with --friction: the QPCC may not let a contact slide; it sticks within the friction pyramid or "
+      "is inactive, so the actuation keeps a grasp from slipping");
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--dump-qpcc", o->dump_qpcc, "write the QPCC of this step (softinv-qpcc-1)");
   cmd->add_option("--frame-every", o->frame_every, "VTU frame every N steps (0: none)")->capture_default_str();

@@ -239,8 +239,7 @@ TEST(QpccFriction, BadCoefficientsAndUnsupportedVariantsAreRefused) {
     softinv::qpcc::BranchAndBoundSolver().solve(one_contact(1.0), {}, ws, r);
     ADD_FAILURE() << "branch and bound accepted friction";
   } catch (const softinv::InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("friction_sliding: expected false"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("friction_sliding: expected false"), std::string::npos) << e.what();
   }
 }
 
