@@ -52,7 +52,7 @@ struct ControlSettings {
   double contact_energy_weight = 0.0;    ///< ε_c of the contact-work variant (qpcc::Problem); 0: the paper's
   std::optional<double> min_total_normal_force;  ///< Σ λn ≥ this, mN
   /// Coulomb friction μ of every contact (the QPCC's friction variant, qpcc::Problem): sticking within the
-  /// friction pyramid or sliding along the free slip. None: the paper's sticking-or-inactive contacts.
+  /// friction pyramid or sliding along its reference slip. None: the paper's sticking-or-inactive contacts.
   std::optional<double> friction_coefficient;
   bool friction_sliding = true;  ///< with friction: false keeps every closed contact sticking (qpcc::Problem)
 };

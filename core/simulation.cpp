@@ -293,14 +293,11 @@ void Simulation::fill_problem(StepRecord& r) {
   if (problem_.friction_coefficient && problem_.n_contacts > 0 &&
       applied_actuation_.size() == problem_.n_actuators) {
     // The slip that the free motion makes with the previous step's actuation sets the sliding directions.
-    const Index c0 = n_effector_rows_ + problem_.n_actuators, nc = problem_.n_contacts;
-    const Eigen::VectorXd held = held_actuation();
+    const Index na = problem_.n_actuators, c0 = n_effector_rows_ + na, nc = problem_.n_contacts;
+    const Eigen::VectorXd slip = problem_.delta_free.segment(c0, 3 * nc) +
+                                 W_.block(c0, n_effector_rows_, 3 * nc, na) * held_actuation();
     problem_.friction_slip.resize(2 * nc);
-    for (Index i = 0; i < nc; ++i) {
-      const auto rows = Eigen::seqN(c0 + 3 * i + 1, 2);
-      problem_.friction_slip.segment<2>(2 * i) =
-          problem_.delta_free(rows) + W_(rows, Eigen::seqN(n_effector_rows_, problem_.n_actuators)) * held;
-    }
+    for (Index i = 0; i < nc; ++i) problem_.friction_slip.segment<2>(2 * i) = slip.segment<2>(3 * i + 1);
   }
 }
 

@@ -238,7 +238,7 @@ std::pair<double, std::uint8_t> violation_of(const Problem& p, const Workspace& 
   if (!p.has_sliding()) return {v, kInactive};
   if (mode == kSticking) {
     const double forward = rows_violation(ws, r, 1, x_norm), back = rows_violation(ws, r + 1, 1, x_norm);
-    const double cone = std::max(rows_violation(ws, r, 4, x_norm), 0.0);
+    const double cone = rows_violation(ws, r, 4, x_norm);
     if (cone <= v) return {v, kInactive};
     return {cone, back > forward ? kSlidingBack : kSliding};
   }

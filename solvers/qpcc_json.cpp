@@ -107,11 +107,11 @@ std::optional<WarmStart> read_warm_start(const Reader& rd, const json& j, const 
       rd.fail("warm_start.sliding", "expected " + std::to_string(p.n_contacts) + " numbers (0, 1 or -1)");
     }
     for (std::size_t i = 0; i < sl.size(); ++i) {
-      if (!sl[i].is_number_integer() && !sl[i].is_boolean()) {
+      if (!sl[i].is_number_integer()) {
         rd.fail("warm_start.sliding",
                 "expected 0, 1 (forward) or -1 (back), got " + std::string(sl[i].type_name()));
       }
-      const int dir = sl[i].is_boolean() ? (sl[i].get<bool>() ? 1 : 0) : sl[i].get<int>();
+      const int dir = sl[i].get<int>();
       if (dir == 0) continue;
       if (!p.has_sliding() || ws.sticking[i] != kInactive || (dir != 1 && dir != -1)) {
         rd.fail("warm_start.sliding",

@@ -18,8 +18,8 @@ namespace softinv::qpcc {
 /// The optional "warm_start" of a dump: a previous solution.
 struct WarmStart {
   Eigen::VectorXd lambda;              ///< (na + 3 nc)
-  std::vector<std::uint8_t>
-      sticking;  ///< (nc) modes: kInactive, kSticking, kSliding ("sticking" and "sliding" booleans)
+  /// (nc) modes, kInactive … kSlidingBack (in the file: "sticking" booleans, "sliding" 1, −1 or 0)
+  std::vector<std::uint8_t> sticking;
 };
 
 /// A problem file: the problem and its optional warm start.

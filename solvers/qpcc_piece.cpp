@@ -72,10 +72,9 @@ void build_friction_rows(const Problem& p, Index i, Workspace& ws) {
   const Eigen::Vector2d d = ws.slip_direction.segment<2>(2 * i), e(-d.y(), d.x());
   const Index r = friction_row(na, nc, i), col = na + 3 * i, t_row = na + 1 + 3 * i + 1;
   auto& C = ws.qp.C;
-  const std::array<double, 4> sign_n{mu, mu, mu, mu};
   const std::array<Eigen::Vector2d, 4> tangential{d, Eigen::Vector2d(-d), Eigen::Vector2d(-e), e};
   for (Index k = 0; k < 4; ++k) {
-    C(r + k, col) = sign_n[static_cast<std::size_t>(k)];
+    C(r + k, col) = mu;
     C.block<1, 2>(r + k, col + 1) = tangential[static_cast<std::size_t>(k)].transpose();
   }
   C.block<1, 2>(r + 4, col + 1) = e.transpose();

@@ -32,9 +32,10 @@ using Index = Eigen::Index;
 /// A contact's mode in a QP piece (Result::sticking and the warm start hold these values).
 inline constexpr std::uint8_t kInactive = 0;  ///< λ = 0, δn ≥ 0
 inline constexpr std::uint8_t kSticking = 1;  ///< λn ≥ 0, δ = 0 (and λ in the friction pyramid with friction)
-inline constexpr std::uint8_t kSliding = 2;  ///< friction only: λn ≥ 0, δn = 0, λd = −μ λn, λe = 0, δd ≥ 0
-inline constexpr std::uint8_t kSlidingBack =
-    3;  ///< friction only: λn ≥ 0, δn = 0, λd = +μ λn, λe = 0, δd ≤ 0
+/// Friction only: λn ≥ 0, δn = 0, λd = −μ λn, λe = 0, δd ≥ 0 (sliding forward along d).
+inline constexpr std::uint8_t kSliding = 2;
+/// Friction only: λn ≥ 0, δn = 0, λd = +μ λn, λe = 0, δd ≤ 0 (sliding back).
+inline constexpr std::uint8_t kSlidingBack = 3;
 
 /// Limits of one actuator; an empty optional is no bound. Per-step variation limits are folded in by the
 /// caller.
@@ -67,10 +68,10 @@ struct Problem {
   double contact_energy_weight = 0.0;
   std::optional<double> min_total_normal_force;  ///< Σ λn ≥ this (force units), or none
   /// Coulomb friction coefficient μ > 0 (dimensionless): sticking within the friction pyramid, and the
-  /// sliding mode (see the file comment). None: the paper's sticking-or-inactive contacts, no cone.
+  /// sliding modes (see the file comment). None: the paper's sticking-or-inactive contacts, no cone.
   std::optional<double> friction_coefficient;
   /// (2 nc) or empty, mm: with friction, a tangential slip (δt1, δt2) per contact whose direction is the
-  /// sliding mode's d; empty: the free slip δt,free. The loop passes the slip that the free motion makes
+  /// sliding modes' d; empty: the free slip δt,free. The loop passes the slip that the free motion makes
   /// with the previous step's actuation, δt,free + W_{t,a} λa,prev: the free motion of a cable robot
   /// carries no tension, so its own slip can point anywhere (the trunk uncurls by several mm a step).
   Eigen::VectorXd friction_slip;

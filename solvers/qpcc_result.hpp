@@ -38,7 +38,7 @@ struct ReleaseEvent {
 
 struct Result {
   Eigen::VectorXd lambda;              ///< (na + 3 nc) actuator forces, then (λn, λt1, λt2) per contact
-  std::vector<std::uint8_t> sticking;  ///< (nc) modes: kInactive, kSticking, kSliding (friction only)
+  std::vector<std::uint8_t> sticking;  ///< (nc) modes: kInactive, kSticking, kSliding, kSlidingBack
   Eigen::VectorXd delta;               ///< (m) δ = W_{·,x} λ + δ_free at the solution
   /// (na + 1 + 3 nc) multipliers of the final QP's rows: actuator displacement rows, the total normal
   /// force row, then the (n, t1, t2) rows of each contact; sign convention of qp.hpp

@@ -27,9 +27,9 @@ struct Workspace {
   Eigen::VectorXd feasibility_g;
   double objective_constant = 0.0;        ///< ½ Σ w_i (δe,i^free)²: f = QP objective + this
   double effective_energy_weight = 0.0;   ///< ε as used
-  std::vector<std::uint8_t> sticking;     ///< (nc) the current contact modes (kInactive, kSticking, kSliding)
-  Eigen::VectorXd
-      slip_direction;  ///< (2 nc) with friction: each contact's unit free-slip direction d in (t1, t2)
+  std::vector<std::uint8_t> sticking;     ///< (nc) the current contact modes (kInactive … kSlidingBack)
+  /// (2 nc) with friction: each contact's unit sliding direction d in (t1, t2), along its reference slip
+  Eigen::VectorXd slip_direction;
   std::vector<std::uint8_t> released;     ///< (na) 1 where the displacement bound is released
   Eigen::VectorXd actuation;              ///< (na) the initialisation's fixed actuation (held forces)
   Eigen::VectorXd lambda_c;               ///< (3 nc) Gauss-Seidel iterate
@@ -45,8 +45,8 @@ struct Workspace {
     std::uint8_t mode = 0;
   };
   std::vector<Candidate> candidates;  ///< pivot candidates
-  std::vector<std::uint64_t> visited_modes,
-      mode_key;  ///< modes tried (packed, 2 bits a contact), one packed key
+  /// modes tried (packed, 2 bits a contact), one packed key
+  std::vector<std::uint64_t> visited_modes, mode_key;
   /// The end of this solve's time budget (Settings::max_time_ms), time_point::max() when none
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   bool timed_out = false;  ///< set when a loop stopped at the deadline
