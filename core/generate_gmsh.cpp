@@ -224,6 +224,14 @@ void check_trunk(const TrunkParams& p) {
   }
 }
 
+/// A frustum along +z from z0, of height h and end radii r0, r1 (mm): OpenCASCADE's cone refuses equal
+/// radii, so a uniform trunk is a cylinder.
+int add_frustum(double z0, double h, double r0, double r1) {
+  namespace occ = gmsh::model::occ;
+  if (std::abs(r0 - r1) <= 1e-9 * std::max(r0, r1)) return occ::addCylinder(0, 0, z0, 0, 0, h, r0);
+  return occ::addCone(0, 0, z0, 0, 0, h, r0, r1);
+}
+
 }  // namespace
 
 TetMesh generate_trunk(const TrunkParams& p, double h) {
@@ -231,21 +239,21 @@ TetMesh generate_trunk(const TrunkParams& p, double h) {
   const auto radius = [&](double z) { return p.base_radius + (p.tip_radius - p.base_radius) * z / p.length; };
   return mesh_with_gmsh("trunk", h, [&] {
     namespace occ = gmsh::model::occ;
-    const int body = occ::addCone(0, 0, 0, 0, 0, p.length, p.base_radius, p.tip_radius);
+    const int body = add_frustum(0.0, p.length, p.base_radius, p.tip_radius);
     DimTags tools;
     const double keep = 1.0 - p.notch_depth;
     for (int j = 0; j < p.notch_count; ++j) {
       const double z0 = p.first_notch + j * p.notch_pitch - 0.5 * p.notch_width;
       const double z1 = z0 + p.notch_width;
       const int band = occ::addCylinder(0, 0, z0, 0, 0, p.notch_width, 2.0 * p.base_radius);
-      const int core = occ::addCone(0, 0, z0, 0, 0, p.notch_width, keep * radius(z0), keep * radius(z1));
+      const int core = add_frustum(z0, p.notch_width, keep * radius(z0), keep * radius(z1));
       DimTags groove;
       std::vector<DimTags> map;
       occ::cut({{3, band}}, {{3, core}}, groove, map);
       tools.insert(tools.end(), groove.begin(), groove.end());
     }
     if (p.hollow > 0.0) {
-      tools.emplace_back(3, occ::addCone(0, 0, -1, 0, 0, p.length + 2, p.hollow * radius(-1),
+      tools.emplace_back(3, add_frustum(-1.0, p.length + 2, p.hollow * radius(-1),
                                          p.hollow * radius(p.length + 1)));
     }
     if (tools.empty()) {

@@ -3,6 +3,8 @@
 /// Static equilibrium f(x) + f_ext = 0 of one body: Newton's method on the exact tangent, with load stepping
 /// and a backtracking line search, for large deformations.
 
+#include <functional>
+
 #include "core/deformable_body.hpp"
 
 namespace softinv {
@@ -25,7 +27,19 @@ struct StaticResult {
   double residual = 0.0;     ///< final ‖r‖ / ‖f_ext‖
 };
 
+/// A conservative force field added to the body's (a cable's pull, a penalty obstacle), at load factor
+/// `load` ∈ [0, 1] of the load stepping (the field decides what the factor scales). Each member is given
+/// the (3#V) positions, mm.
+struct ExtraField {
+  std::function<double(const Eigen::VectorXd& x, double load)> energy;  ///< mN·mm
+  std::function<void(const Eigen::VectorXd& x, double load, Eigen::VectorXd& f)> add_force;  ///< f += its force, mN
+  /// K += a positive semi-definite approximation of its stiffness −∂f/∂x, mN/mm (K's pattern may grow).
+  std::function<void(const Eigen::VectorXd& x, double load, SparseMatrix& K)> add_stiffness;
+};
+
 /// Moves body.x to static equilibrium under its external loads and gravity (body.v is set to zero).
 StaticResult solve_static(DeformableBody& body, const StaticSettings& settings = {});
+/// The same with an extra force field, e.g. a cable pulled at a fixed tension against an obstacle.
+StaticResult solve_static(DeformableBody& body, const ExtraField& extra, const StaticSettings& settings = {});
 
 }  // namespace softinv

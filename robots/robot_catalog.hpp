@@ -12,7 +12,7 @@
 
 namespace softinv::robots {
 
-enum class RobotKind { Circular, Spherical, TrunkCup, Fingers, Trunk, Wheel };
+enum class RobotKind { Circular, Spherical, TrunkCup, TrunkCupWrap, Fingers, Trunk, Wheel };
 
 struct RobotDescription {
   RobotKind kind;
@@ -32,6 +32,7 @@ std::unique_ptr<Robot> make_robot(RobotKind kind, const RobotOptions& options);
 std::unique_ptr<Robot> make_circular_robot(const RobotOptions& options);
 std::unique_ptr<Robot> make_spherical_robot(const RobotOptions& options);
 std::unique_ptr<Robot> make_trunk_cup_robot(const RobotOptions& options);
+std::unique_ptr<Robot> make_trunk_cup_wrap_robot(const RobotOptions& options);
 std::unique_ptr<Robot> make_fingers_robot(const RobotOptions& options);
 std::unique_ptr<Robot> make_trunk_robot(const RobotOptions& options);
 std::unique_ptr<Robot> make_wheel_robot(const RobotOptions& options);

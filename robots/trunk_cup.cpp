@@ -1,10 +1,12 @@
 #include "robots/trunk_cup.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
+#include <variant>
 
 #include "core/cable_actuator.hpp"
 #include "core/collision_surface.hpp"
@@ -13,7 +15,9 @@
 #include "core/mesh_generation.hpp"
 #include "core/mesh_io.hpp"
 #include "core/point_subsampling.hpp"
+#include "robots/gripper_trunk.hpp"
 #include "robots/robot_catalog.hpp"
+#include "robots/trunk_wrap.hpp"
 
 namespace softinv::robots {
 
@@ -60,6 +64,21 @@ double contact_spacing(const RobotOptions& options) {
   return options.size <= 1.0 ? 0.0 : kPaperContactSpacing;
 }
 
+/// Cradle: the +y long and short cables (gripper_cables' indices), which curl the trunk up around the cup.
+constexpr std::array<std::size_t, 2> kCradleCables = {0, 4};
+
+/// The gripper at options.size; a --mesh file is refused (its cables are routed for the generated gripper).
+TetMesh gripper_mesh(const RobotOptions& options) {
+  if (!options.mesh.empty()) {
+    throw InvalidArgument("trunk-cup-wrap: expected no --mesh (the gripper trunk is generated, its cables routed for it), got '" +
+                          options.mesh + "'");
+  }
+  if (!(options.size > 0.0) || !std::isfinite(options.size)) {
+    throw InvalidArgument("trunk-cup-wrap: expected a finite size > 0, got " + std::to_string(options.size));
+  }
+  return generate_mesh_scaled(gripper_trunk_params(), options.size).mesh;
+}
+
 }  // namespace
 
 TetMesh trunk_mesh(const RobotOptions& options) {
@@ -98,6 +117,14 @@ std::vector<Index> trunk_base_nodes(const TetMesh& mesh) {
   return nodes;
 }
 
+TrunkCupScenario TrunkCupScenario::cradle() {
+  TrunkCupScenario s;
+  s.grasp = TrunkCupGrasp::Cradle;
+  s.tilt_axis = Vec3::UnitY();
+  s.detect_at_step_start = true;
+  return s;
+}
+
 double TrunkCupScenario::pitch_at(int step) const {
   const int tilt_start = settle_steps, back_start = settle_steps + tilt_steps + hold_steps;
   const double up = smooth_ramp(step - tilt_start, tilt_steps), down = smooth_ramp(step - back_start, back_steps);
@@ -123,6 +150,37 @@ void TrunkCupRobot::place_cup(TetMesh& cup, const TetMesh& trunk) const {
   }
   const Vec3 shift(0.0, y_axis, dz);
   cup.V.rowwise() += shift.transpose();
+}
+
+void TrunkCupRobot::wrap_and_place(TetMesh& cup, DeformableBody& trunk) {
+  const CupParams params;
+  const CableActuator& cable = std::get<CableActuator>(scene_.actuators[kCradleCables[0]]);
+  const Eigen::Vector2d centre =
+      free_curl_centre(trunk, cable, scenario_.wrap_tension, CurlPlane::YZ, scenario_.wrap_from_z);
+  WrapSettings wrap;
+  wrap.tension = scenario_.wrap_tension;
+  const WrapResult w = wrap_around_cylinder(trunk, cable, CurlPlane::YZ, centre, params.outer_radius + kPlacementMargin, wrap);
+  if (w.statics.status != StaticStatus::Converged || w.contact_nodes == 0) {
+    throw NumericalError("trunk-cup-wrap: the pre-grasp around the cup did not converge (" +
+                         std::to_string(w.contact_nodes) + " pressed nodes, residual " +
+                         std::to_string(w.statics.residual) + ")");
+  }
+  // Lying along x, its opening toward −x: (x, y, z) → (−z, y, x), centred on the pressed nodes' mean x.
+  const Eigen::VectorXd x0 = cup.V.col(0);
+  cup.V.col(0) = -cup.V.col(2);
+  cup.V.col(2) = x0;
+  const Vec3 shift(w.axial_mean + 0.5 * params.height, centre.x(), centre.y());
+  cup.V.rowwise() += shift.transpose();
+  for (const std::size_t k : kCradleCables) {
+    auto& c = std::get<CableActuator>(scene_.actuators[k]);
+    ActuatorLimits limits = c.limits();
+    limits.displacement_min = c.value({trunk.x}) - scenario_.wrap_hold;
+    c.set_limits(limits);
+  }
+}
+
+Vec3 TrunkCupRobot::pivot_for(const Vec3& b) const {
+  return scenario_.grasp == TrunkCupGrasp::Cradle ? b : Vec3(0.0, 0.0, b.z());
 }
 
 void TrunkCupRobot::select_cup_nodes(const TetMesh& cup) {
@@ -165,21 +223,28 @@ void TrunkCupRobot::add_contacts(const TetMesh& trunk, const TetMesh& cup, doubl
 
 TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario& scenario)
     : scenario_(scenario) {
-  const TetMesh trunk = trunk_mesh(options);
+  const bool cradle = scenario.grasp == TrunkCupGrasp::Cradle;
+  const TetMesh trunk = cradle ? gripper_mesh(options) : trunk_mesh(options);
   TetMesh cup = generate_mesh_scaled(CupParams{}, options.size).mesh;
   select_cup_nodes(cup);  // in the cup's own frame
-  place_cup(cup, trunk);
 
   auto trunk_body = std::make_unique<DeformableBody>(trunk, trunk_young, trunk_poisson, trunk_body_settings());
   trunk_body->fix_nodes(trunk_base_nodes(trunk));
+  for (auto& cable : cradle ? gripper_cables(trunk, gripper_trunk_params()) : trunk_cables(trunk, 0)) {
+    scene_.actuators.emplace_back(std::move(cable));
+  }
+  if (cradle) {
+    wrap_and_place(cup, *trunk_body);
+  } else {
+    place_cup(cup, trunk);
+  }
   BodySettings cup_settings = trunk_body_settings();
   cup_settings.total_mass = kCupMass;
   auto cup_body = std::make_unique<DeformableBody>(cup, kCupYoung, kCupPoisson, cup_settings);
-  for (auto& cable : trunk_cables(trunk, 0)) scene_.actuators.emplace_back(std::move(cable));
 
   rest_barycentre_ = cup.V.colwise().mean().transpose();
   rest_axis_ = (mean_of(cup_body->x, cup_bottom_) - mean_of(cup_body->x, cup_rim_)).normalized();
-  pivot_ = Vec3(0.0, 0.0, rest_barycentre_.z());
+  pivot_ = pivot_for(rest_barycentre_);
   for (const Index i : controlled_) {
     PositionEffector e = PositionEffector::at_node(1, i);
     rest_targets_.push_back(cup.V.row(i).transpose());
@@ -197,7 +262,7 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
 
 Vec3 TrunkCupRobot::rotated(const Vec3& p, double pitch) const {
   // Positive pitch lifts the cup's bottom (at +z of the pivot): a rotation by −pitch about +x.
-  return pivot_ + Eigen::AngleAxisd(-pitch, Vec3::UnitX()) * (p - pivot_);
+  return pivot_ + Eigen::AngleAxisd(-pitch, scenario_.tilt_axis) * (p - pivot_);
 }
 
 Vec3 TrunkCupRobot::cup_barycentre() const { return mean_position(scene_.deformables[1]->x); }
@@ -212,7 +277,7 @@ void TrunkCupRobot::anchor_targets() {
   for (std::size_t k = 0; k < controlled_.size(); ++k) rest_targets_[k] = x.segment<3>(3 * controlled_[k]);
   rest_barycentre_ = cup_barycentre();
   rest_axis_ = cup_axis();
-  pivot_ = Vec3(0.0, 0.0, rest_barycentre_.z());
+  pivot_ = pivot_for(rest_barycentre_);
 }
 
 void TrunkCupRobot::update_targets(int step, double /*time*/) {
@@ -241,7 +306,7 @@ void TrunkCupRobot::observe(const StepRecord& record) {
   ++steps_;
   const Vec3 target = rotated(rest_barycentre_, pitch_);
   const Vec3 c = cup_barycentre();
-  const Vec3 target_axis = Eigen::AngleAxisd(-pitch_, Vec3::UnitX()) * rest_axis_;
+  const Vec3 target_axis = Eigen::AngleAxisd(-pitch_, scenario_.tilt_axis) * rest_axis_;
   const Vec3 axis = cup_axis();
   const double o = std::atan2(axis.cross(target_axis).norm(), axis.dot(target_axis)) * 180.0 / std::numbers::pi;
   const bool settling = steps_ <= scenario_.settle_steps;
@@ -280,6 +345,10 @@ nlohmann::json TrunkCupRobot::measures() const {
 
 std::unique_ptr<Robot> make_trunk_cup_robot(const RobotOptions& options) {
   return std::make_unique<TrunkCupRobot>(options);
+}
+
+std::unique_ptr<Robot> make_trunk_cup_wrap_robot(const RobotOptions& options) {
+  return std::make_unique<TrunkCupRobot>(options, TrunkCupScenario::cradle());
 }
 
 }  // namespace softinv::robots

@@ -52,6 +52,18 @@
 /// but threaded on a trunk that hangs down through it; on the generated trunk it jolts the cup 6 mm
 /// sideways in the first steps).
 
+/// The wrap grasp (`trunk-cup-wrap`, TrunkCupScenario::cradle(); 2026-12-25). The trunk wraps around the cup
+/// and holds it against gravity, as in the paper's Fig. 8; neither the tutorial trunk nor our generated copy
+/// can (robots/experiments/README.md: a constant-tension cable curls their tapered tips tightest, touching a
+/// cylinder at 2 nodes), so this grasp uses a gripper trunk of our design (robots/gripper_trunk.hpp: longer,
+/// uniform, deeper notches, parallel cables). The pre-grasp (robots/trunk_wrap.hpp) pulls its +y long cable
+/// at wrap_tension; the cup, lying along x, is put at the centre of the free curl's fitted circle, and the
+/// trunk is wrapped around its wall (a static solve against a penalty cylinder). The scenario then starts
+/// from that shape with the two +y cables held within wrap_hold of their wrapped shortening, and runs the
+/// default's phases, the pitch turning the cup about y (its axis swings in the horizontal plane). Measured
+/// (2026-12-25, cpu, 215 steps): held, centre of mass 0.82 ± 0.41 mm, but orientation 3.78 ± 2.28° (largest
+/// 7.5° for the 10° tilt): the curl follows the tilt only in part (paper/README.md).
+
 #include <vector>
 
 #include "core/deformable_body.hpp"
@@ -75,8 +87,25 @@ inline constexpr double trunk_poisson = 0.45;
 /// the box holds no node.
 std::vector<Index> trunk_base_nodes(const TetMesh& mesh);
 
+/// How the trunk holds the cup.
+enum class TrunkCupGrasp {
+  Hang,    ///< `trunk-cup`: the cup, upside down, hangs on the trunk's distal part as a ring on a finger
+  Cradle,  ///< `trunk-cup-wrap`: the gripper trunk (robots/gripper_trunk.hpp) curls up around the cup lying across it
+};
+
 /// The trunk-cup default scenario, times in steps of dt = 0.01 s.
 struct TrunkCupScenario {
+  TrunkCupGrasp grasp = TrunkCupGrasp::Hang;
+  /// The target's pitch turns the cup about this axis (unit) through pivot_ (Hang: the x-parallel axis
+  /// through the trunk's axis at the cup's barycentre; Cradle: through the barycentre).
+  Vec3 tilt_axis = Vec3::UnitX();
+  // Cradle only (robots/trunk_wrap.hpp): the pre-grasp pulls the +y long cable at wrap_tension; the circle fit
+  // of the free curl beyond rest z = wrap_from_z places the cup; the two +y cables may then give at most
+  // wrap_hold mm of their wrapped shortening, so that the curl stays closed (the 4 controlled points on the
+  // cup do not see the squeeze, and the QP would otherwise trade it away).
+  double wrap_tension = 5000.0;  ///< mN
+  double wrap_from_z = 60.0;     ///< mm
+  double wrap_hold = 0.5;        ///< mm
   int settle_steps = 45;       ///< targets at the cup's rest pose while the trunk takes the load
   int tilt_steps = 60;         ///< the pitch goes 0 → tilt_deg over these steps (smooth ramp)
   int hold_steps = 20;         ///< held at tilt_deg
@@ -99,6 +128,11 @@ struct TrunkCupScenario {
   [[nodiscard]] int total_steps() const { return settle_steps + tilt_steps + hold_steps + back_steps + final_steps; }
   /// Target pitch at `step` (1-based), radians.
   [[nodiscard]] double pitch_at(int step) const;
+
+  /// The wrap grasp's scenario: Cradle, tilt about y (the cup's axis, along x, turns in the horizontal
+  /// plane), contacts detected at the step's start (the free motion carries no cable tension and uncurls the
+  /// trunk away from the cup), everything else as the default.
+  [[nodiscard]] static TrunkCupScenario cradle();
 };
 
 /// The cup (chosen, the paper gives none): E = 1000 kPa, ν = 0.3, total mass 0.01 kg, Rayleigh 0.1 each,
@@ -113,7 +147,9 @@ class TrunkCupRobot final : public Robot {
  public:
   explicit TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario& scenario = {});
 
-  [[nodiscard]] std::string name() const override { return "trunk-cup"; }
+  [[nodiscard]] std::string name() const override {
+    return scenario_.grasp == TrunkCupGrasp::Cradle ? "trunk-cup-wrap" : "trunk-cup";
+  }
   [[nodiscard]] int default_steps() const override { return scenario_.total_steps(); }
   void update_targets(int step, double time) override;
   void observe(const StepRecord& record) override;
@@ -128,6 +164,12 @@ class TrunkCupRobot final : public Robot {
   /// Rotation by `pitch` (rad) about the x-parallel axis through pivot_.
   [[nodiscard]] Vec3 rotated(const Vec3& p, double pitch) const;
   void place_cup(TetMesh& cup, const TetMesh& trunk) const;
+  /// Cradle: wraps the trunk (its x) around the cup's wall with the +y long cable and lays the cup (along
+  /// x, opening toward −x) in the curl; then holds the +y cables (wrap_hold). Throws NumericalError when the
+  /// pre-grasp does not converge or presses no node.
+  void wrap_and_place(TetMesh& cup, DeformableBody& trunk);
+  /// The pivot of the targets' pitch for the cup at barycentre b.
+  [[nodiscard]] Vec3 pivot_for(const Vec3& b) const;
   /// Fills cup_bottom_, cup_rim_ and controlled_ (the nodes nearest the bottom's outer centre and three rim
   /// points) from the cup in its own frame. Throws MeshError when it has no bottom or rim node.
   void select_cup_nodes(const TetMesh& cup);
