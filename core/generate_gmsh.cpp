@@ -253,8 +253,8 @@ TetMesh generate_trunk(const TrunkParams& p, double h) {
       tools.insert(tools.end(), groove.begin(), groove.end());
     }
     if (p.hollow > 0.0) {
-      tools.emplace_back(3, add_frustum(-1.0, p.length + 2, p.hollow * radius(-1),
-                                         p.hollow * radius(p.length + 1)));
+      tools.emplace_back(
+          3, add_frustum(-1.0, p.length + 2, p.hollow * radius(-1), p.hollow * radius(p.length + 1)));
     }
     if (tools.empty()) {
       occ::synchronize();

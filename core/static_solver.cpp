@@ -46,7 +46,8 @@ double potential(DeformableBody& body, const ExtraField* extra, const Eigen::Vec
 
 /// A descent direction of Π: Newton's on the exact tangent, or on the SPD co-rotated tangent when the
 /// exact one is indefinite there. Empty when both factorisations fail.
-Eigen::VectorXd descent_direction(DeformableBody& body, const ExtraField* extra, double load, const Eigen::VectorXd& r) {
+Eigen::VectorXd descent_direction(DeformableBody& body, const ExtraField* extra, double load,
+                                  const Eigen::VectorXd& r) {
   Eigen::SimplicialLDLT<SparseMatrix> ldlt;
   const bool linear = body.elastic().model() == ElasticModel::Linear;
   for (TangentMode mode : {TangentMode::Exact, TangentMode::Corotated}) {
@@ -60,8 +61,8 @@ Eigen::VectorXd descent_direction(DeformableBody& body, const ExtraField* extra,
 }
 
 /// Newton on one load level with an Armijo line search on Π; false when no descent direction exists.
-bool newton(DeformableBody& body, const ExtraField* extra, double load, const Eigen::VectorXd& f_load, double scale,
-            const StaticSettings& s, StaticResult& out) {
+bool newton(DeformableBody& body, const ExtraField* extra, double load, const Eigen::VectorXd& f_load,
+            double scale, const StaticSettings& s, StaticResult& out) {
   Eigen::VectorXd r = force(body, extra, body.x, load);
   for (int it = 0; it < s.max_iterations; ++it) {
     out.residual = r.norm() / scale;
@@ -88,7 +89,8 @@ StaticResult solve(DeformableBody& body, const ExtraField* extra, const StaticSe
   body.v.setZero();
   const Eigen::VectorXd x0 = body.x;
   Eigen::VectorXd f_load = body.total_force(body.x, 1.0) - body.total_force(body.x, 0.0);
-  const double scale = std::max((force(body, extra, body.x, 1.0) - force(body, extra, body.x, 0.0)).norm(), 1e-300);
+  const double scale =
+      std::max((force(body, extra, body.x, 1.0) - force(body, extra, body.x, 0.0)).norm(), 1e-300);
   StaticResult result;
   for (int steps = std::max(1, settings.load_steps); steps <= 64 * std::max(1, settings.load_steps); steps *= 2) {
     body.x = x0;
@@ -115,7 +117,8 @@ StaticResult solve_static(DeformableBody& body, const StaticSettings& settings) 
 
 StaticResult solve_static(DeformableBody& body, const ExtraField& extra, const StaticSettings& settings) {
   if (!extra.energy || !extra.add_force || !extra.add_stiffness) {
-    throw InvalidArgument("solve_static: expected an ExtraField with energy, add_force and add_stiffness, got an empty member");
+    throw InvalidArgument(
+        "solve_static: expected an ExtraField with energy, add_force and add_stiffness, got an empty member");
   }
   return solve(body, &extra, settings);
 }

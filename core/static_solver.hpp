@@ -32,7 +32,8 @@ struct StaticResult {
 /// the (3#V) positions, mm.
 struct ExtraField {
   std::function<double(const Eigen::VectorXd& x, double load)> energy;  ///< mN·mm
-  std::function<void(const Eigen::VectorXd& x, double load, Eigen::VectorXd& f)> add_force;  ///< f += its force, mN
+  std::function<void(const Eigen::VectorXd& x, double load, Eigen::VectorXd& f)>
+      add_force;  ///< f += its force, mN
   /// K += a positive semi-definite approximation of its stiffness −∂f/∂x, mN/mm (K's pattern may grow).
   std::function<void(const Eigen::VectorXd& x, double load, SparseMatrix& K)> add_stiffness;
 };

@@ -70,8 +70,10 @@ constexpr std::array<std::size_t, 2> kCradleCables = {0, 4};
 /// The gripper at options.size; a --mesh file is refused (its cables are routed for the generated gripper).
 TetMesh gripper_mesh(const RobotOptions& options) {
   if (!options.mesh.empty()) {
-    throw InvalidArgument("trunk-cup-wrap: expected no --mesh (the gripper trunk is generated, its cables routed for it), got '" +
-                          options.mesh + "'");
+    throw InvalidArgument(
+        "trunk-cup-wrap: expected no --mesh (the gripper trunk is generated, its cables routed for it), got "
+        "'" +
+        options.mesh + "'");
   }
   if (!(options.size > 0.0) || !std::isfinite(options.size)) {
     throw InvalidArgument("trunk-cup-wrap: expected a finite size > 0, got " + std::to_string(options.size));
@@ -159,7 +161,8 @@ void TrunkCupRobot::wrap_and_place(TetMesh& cup, DeformableBody& trunk) {
       free_curl_centre(trunk, cable, scenario_.wrap_tension, CurlPlane::YZ, scenario_.wrap_from_z);
   WrapSettings wrap;
   wrap.tension = scenario_.wrap_tension;
-  const WrapResult w = wrap_around_cylinder(trunk, cable, CurlPlane::YZ, centre, params.outer_radius + kPlacementMargin, wrap);
+  const WrapResult w =
+      wrap_around_cylinder(trunk, cable, CurlPlane::YZ, centre, params.outer_radius + kPlacementMargin, wrap);
   if (w.statics.status != StaticStatus::Converged || w.contact_nodes == 0) {
     throw NumericalError("trunk-cup-wrap: the pre-grasp around the cup did not converge (" +
                          std::to_string(w.contact_nodes) + " pressed nodes, residual " +

@@ -90,7 +90,8 @@ std::vector<Index> trunk_base_nodes(const TetMesh& mesh);
 /// How the trunk holds the cup.
 enum class TrunkCupGrasp {
   Hang,    ///< `trunk-cup`: the cup, upside down, hangs on the trunk's distal part as a ring on a finger
-  Cradle,  ///< `trunk-cup-wrap`: the gripper trunk (robots/gripper_trunk.hpp) curls up around the cup lying across it
+  Cradle,  ///< `trunk-cup-wrap`: the gripper trunk (robots/gripper_trunk.hpp) curls up around the cup lying
+           ///< across it
 };
 
 /// The trunk-cup default scenario, times in steps of dt = 0.01 s.
@@ -99,8 +100,8 @@ struct TrunkCupScenario {
   /// The target's pitch turns the cup about this axis (unit) through pivot_ (Hang: the x-parallel axis
   /// through the trunk's axis at the cup's barycentre; Cradle: through the barycentre).
   Vec3 tilt_axis = Vec3::UnitX();
-  // Cradle only (robots/trunk_wrap.hpp): the pre-grasp pulls the +y long cable at wrap_tension; the circle fit
-  // of the free curl beyond rest z = wrap_from_z places the cup; the two +y cables may then give at most
+  // Cradle only (robots/trunk_wrap.hpp): the pre-grasp pulls the +y long cable at wrap_tension; the circle
+  // fit of the free curl beyond rest z = wrap_from_z places the cup; the two +y cables may then give at most
   // wrap_hold mm of their wrapped shortening, so that the curl stays closed (the 4 controlled points on the
   // cup do not see the squeeze, and the QP would otherwise trade it away).
   double wrap_tension = 5000.0;  ///< mN

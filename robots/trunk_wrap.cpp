@@ -37,7 +37,8 @@ struct SegmentNodes {
 };
 
 /// K += the Hessian of T L(x): per segment T/ℓ (I − u uᵀ) spread over its nodes' net weights.
-void add_cable_hessian(const CableActuator& cable, const Eigen::VectorXd& x, double tension, SparseMatrix& K) {
+void add_cable_hessian(const CableActuator& cable, const Eigen::VectorXd& x, double tension,
+                       SparseMatrix& K) {
   std::vector<Eigen::Triplet<double>> triplets;
   const auto& pts = cable.points();
   for (std::size_t j = 0; j < pts.size(); ++j) {
@@ -54,7 +55,8 @@ void add_cable_hessian(const CableActuator& cable, const Eigen::VectorXd& x, dou
       for (int l = 0; l < s.n; ++l) {
         const double w = s.c[k].second * s.c[l].second;
         for (int r = 0; r < 3; ++r) {
-          for (int q = 0; q < 3; ++q) triplets.emplace_back(3 * s.c[k].first + r, 3 * s.c[l].first + q, w * G(r, q));
+          for (int q = 0; q < 3; ++q)
+            triplets.emplace_back(3 * s.c[k].first + r, 3 * s.c[l].first + q, w * G(r, q));
         }
       }
     }
@@ -65,7 +67,8 @@ void add_cable_hessian(const CableActuator& cable, const Eigen::VectorXd& x, dou
 }
 
 /// Depth of node i inside the cylinder, and the outward radial unit vector within the plane.
-double depth(const Eigen::VectorXd& x, Index i, int lat, const Eigen::Vector2d& centre, double radius, Vec3& normal) {
+double depth(const Eigen::VectorXd& x, Index i, int lat, const Eigen::Vector2d& centre, double radius,
+             Vec3& normal) {
   const double dl = x[3 * i + lat] - centre.x(), dz = x[3 * i + 2] - centre.y();
   const double r = std::hypot(dl, dz);
   normal = Vec3::Zero();
@@ -88,7 +91,8 @@ int lateral_axis(CurlPlane plane) { return plane == CurlPlane::XZ ? 0 : 1; }
 
 ExtraField cable_tension_field(const CableActuator& cable, Index dofs, double tension) {
   if (!(tension >= 0.0) || !std::isfinite(tension)) {
-    throw InvalidArgument("cable_tension_field: expected a finite tension >= 0 mN, got " + std::to_string(tension));
+    throw InvalidArgument("cable_tension_field: expected a finite tension >= 0 mN, got " +
+                          std::to_string(tension));
   }
   const CableActuator* c = &cable;
   ExtraField f;
@@ -104,10 +108,11 @@ ExtraField cable_tension_field(const CableActuator& cable, Index dofs, double te
   return f;
 }
 
-ExtraField cylinder_penalty_field(CurlPlane plane, const Eigen::Vector2d& centre, double radius, double penalty) {
+ExtraField cylinder_penalty_field(CurlPlane plane, const Eigen::Vector2d& centre, double radius,
+                                  double penalty) {
   if (!(radius > 0.0) || !(penalty > 0.0)) {
-    throw InvalidArgument("cylinder_penalty_field: expected radius and penalty > 0, got " + std::to_string(radius) +
-                          " mm and " + std::to_string(penalty) + " mN/mm");
+    throw InvalidArgument("cylinder_penalty_field: expected radius and penalty > 0, got " +
+                          std::to_string(radius) + " mm and " + std::to_string(penalty) + " mN/mm");
   }
   const int lat = lateral_axis(plane);
   ExtraField f;
@@ -144,7 +149,9 @@ ExtraField sum_of(ExtraField a, ExtraField b) {
   auto pa = std::make_shared<ExtraField>(std::move(a));
   auto pb = std::make_shared<ExtraField>(std::move(b));
   ExtraField f;
-  f.energy = [pa, pb](const Eigen::VectorXd& x, double load) { return pa->energy(x, load) + pb->energy(x, load); };
+  f.energy = [pa, pb](const Eigen::VectorXd& x, double load) {
+    return pa->energy(x, load) + pb->energy(x, load);
+  };
   f.add_force = [pa, pb](const Eigen::VectorXd& x, double load, Eigen::VectorXd& out) {
     pa->add_force(x, load, out);
     pb->add_force(x, load, out);
@@ -156,8 +163,8 @@ ExtraField sum_of(ExtraField a, ExtraField b) {
   return f;
 }
 
-Eigen::Vector2d free_curl_centre(DeformableBody& trunk, const CableActuator& cable, double tension, CurlPlane plane,
-                                 double from_z) {
+Eigen::Vector2d free_curl_centre(DeformableBody& trunk, const CableActuator& cable, double tension,
+                                 CurlPlane plane, double from_z) {
   const ExtraField pull = cable_tension_field(cable, trunk.num_dofs(), tension);
   StaticSettings statics;
   statics.load_steps = 20;
@@ -185,8 +192,8 @@ Eigen::Vector2d free_curl_centre(DeformableBody& trunk, const CableActuator& cab
     if (count > 0) slices.push_back(c / count);
   }
   if (slices.size() < 3) {
-    throw InvalidArgument("free_curl_centre: expected at least 3 slices beyond rest z = " + std::to_string(from_z) +
-                          " mm, got " + std::to_string(slices.size()));
+    throw InvalidArgument("free_curl_centre: expected at least 3 slices beyond rest z = " +
+                          std::to_string(from_z) + " mm, got " + std::to_string(slices.size()));
   }
   // Kåsa: l² + z² + D l + E z + F = 0 in the least-squares sense; centre (−D/2, −E/2).
   Eigen::MatrixXd M(static_cast<Index>(slices.size()), 3);
@@ -203,7 +210,8 @@ Eigen::Vector2d free_curl_centre(DeformableBody& trunk, const CableActuator& cab
 WrapResult wrap_around_cylinder(DeformableBody& trunk, const CableActuator& cable, CurlPlane plane,
                                 const Eigen::Vector2d& centre, double radius, const WrapSettings& settings) {
   if (!(settings.tension > 0.0)) {
-    throw InvalidArgument("wrap_around_cylinder: expected a tension > 0 mN, got " + std::to_string(settings.tension));
+    throw InvalidArgument("wrap_around_cylinder: expected a tension > 0 mN, got " +
+                          std::to_string(settings.tension));
   }
   const ExtraField field = sum_of(cable_tension_field(cable, trunk.num_dofs(), settings.tension),
                                   cylinder_penalty_field(plane, centre, radius, settings.penalty));

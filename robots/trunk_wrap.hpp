@@ -2,9 +2,9 @@
 /// @file trunk_wrap.hpp
 /// The wrap grasp's pre-grasp (robots/trunk_cup.hpp, `trunk-cup-wrap`): static equilibria of the trunk
 /// under gravity and one cable pulled at a fixed tension, free or wrapped around a rigid cylinder (the cup's
-/// outer wall) by a frictionless penalty on its nodes. The scenario starts from the wrapped shape with the cup
-/// put in the curl, as the paper's Fig. 8 starts from a trunk already holding its cup. Lengths in mm, forces
-/// in mN (the mesh units, mm-kg-s).
+/// outer wall) by a frictionless penalty on its nodes. The scenario starts from the wrapped shape with the
+/// cup put in the curl, as the paper's Fig. 8 starts from a trunk already holding its cup. Lengths in mm,
+/// forces in mN (the mesh units, mm-kg-s).
 
 #include "core/cable_actuator.hpp"
 #include "core/deformable_body.hpp"
@@ -44,9 +44,10 @@ enum class CurlPlane {
 /// The centre (lateral, z) of the least-squares circle (Kåsa's fit) through the trunk's centreline slices
 /// (the mean of its nodes in 5 mm slices of rest z beyond from_z) when it curls freely under gravity with
 /// `cable` at `tension`; trunk.x is restored on return.
-/// @throws NumericalError when the static solve does not converge; InvalidArgument when fewer than 3 slices lie beyond from_z
-[[nodiscard]] Eigen::Vector2d free_curl_centre(DeformableBody& trunk, const CableActuator& cable, double tension,
-                                               CurlPlane plane, double from_z);
+/// @throws NumericalError when the static solve does not converge; InvalidArgument when fewer than 3 slices
+/// lie beyond from_z
+[[nodiscard]] Eigen::Vector2d free_curl_centre(DeformableBody& trunk, const CableActuator& cable,
+                                               double tension, CurlPlane plane, double from_z);
 
 struct WrapSettings {
   double tension = 4500.0;   ///< mN: the cable's tension at the end of the load stepping
@@ -58,9 +59,9 @@ struct WrapSettings {
 
 struct WrapResult {
   StaticResult statics;
-  Index contact_nodes = 0;        ///< nodes inside the cylinder at equilibrium (pressed against it)
-  double max_penetration = 0.0;   ///< mm, the largest depth of a node inside the cylinder
-  double axial_mean = 0.0;        ///< mm, the pressed nodes' mean coordinate along the cylinder's axis (0 if none)
+  Index contact_nodes = 0;       ///< nodes inside the cylinder at equilibrium (pressed against it)
+  double max_penetration = 0.0;  ///< mm, the largest depth of a node inside the cylinder
+  double axial_mean = 0.0;  ///< mm, the pressed nodes' mean coordinate along the cylinder's axis (0 if none)
 };
 
 /// Moves trunk.x to its equilibrium with `cable` at settings.tension against the cylinder (trunk.v = 0).
@@ -69,6 +70,7 @@ struct WrapResult {
 /// @param[in] radius     the cylinder's radius, mm (> 0)
 /// @throws InvalidArgument on a non-positive radius, tension or penalty
 WrapResult wrap_around_cylinder(DeformableBody& trunk, const CableActuator& cable, CurlPlane plane,
-                                const Eigen::Vector2d& centre, double radius, const WrapSettings& settings = {});
+                                const Eigen::Vector2d& centre, double radius,
+                                const WrapSettings& settings = {});
 
 }  // namespace softinv::robots

@@ -43,7 +43,8 @@ struct CableBox {
     body->fix_nodes(nodes_in_box(mesh.V, Vec3(-1, -1, -1), Vec3(1e-6, 11, 11)));
     std::vector<Vec3> points;
     for (double x = 10.0; x <= 58.0; x += 12.0) points.emplace_back(x, 8.0, 5.0);
-    cable = std::make_unique<CableActuator>(make_cable(mesh, 0, points, Vec3(-5.0, 8.0, 5.0), ActuatorLimits{}));
+    cable =
+        std::make_unique<CableActuator>(make_cable(mesh, 0, points, Vec3(-5.0, 8.0, 5.0), ActuatorLimits{}));
   }
 };
 
@@ -89,7 +90,8 @@ void expect_consistent(const ExtraField& field, const Eigen::VectorXd& x, double
       EXPECT_LT(e.norm(), bar);
       continue;
     }
-    for (Index i = 0; i < radial->rows(); ++i) EXPECT_LT(std::abs(radial->row(i).dot(e.segment<3>(3 * i))), bar) << i;
+    for (Index i = 0; i < radial->rows(); ++i)
+      EXPECT_LT(std::abs(radial->row(i).dot(e.segment<3>(3 * i))), bar) << i;
   }
 }
 
@@ -131,7 +133,8 @@ TEST(TrunkWrap, CylinderPenaltyFieldMatchesFiniteDifferences) {
   }
   ASSERT_GT(inside, 0);
   expect_consistent(field, x, 1.0, &radial);
-  EXPECT_THROW((void)cylinder_penalty_field(CurlPlane::XZ, Eigen::Vector2d::Zero(), 0.0, 1.0), InvalidArgument);
+  EXPECT_THROW((void)cylinder_penalty_field(CurlPlane::XZ, Eigen::Vector2d::Zero(), 0.0, 1.0),
+               InvalidArgument);
 }
 
 TEST(TrunkWrap, StaticSolveWithAConstantFieldMatchesAPointLoad) {
@@ -143,12 +146,15 @@ TEST(TrunkWrap, StaticSolveWithAConstantFieldMatchesAPointLoad) {
   ASSERT_EQ(solve_static(*a.body).status, StaticStatus::Converged);
   ExtraField field;
   field.energy = [&](const Eigen::VectorXd& x, double s) { return -s * force.dot(x.segment<3>(3 * node)); };
-  field.add_force = [&](const Eigen::VectorXd&, double s, Eigen::VectorXd& f) { f.segment<3>(3 * node) += s * force; };
+  field.add_force = [&](const Eigen::VectorXd&, double s, Eigen::VectorXd& f) {
+    f.segment<3>(3 * node) += s * force;
+  };
   field.add_stiffness = [](const Eigen::VectorXd&, double, SparseMatrix&) {};
   ASSERT_EQ(solve_static(*b.body, field).status, StaticStatus::Converged);
   const double u = (a.body->x - rest_of(a.mesh)).norm();
   ASSERT_GT(u, 0.1);
-  // Both stop at a relative force residual of 1e-8 (StaticSettings): the displacements agree to far better than 1e-6.
+  // Both stop at a relative force residual of 1e-8 (StaticSettings): the displacements agree to far better
+  // than 1e-6.
   EXPECT_LT((a.body->x - b.body->x).norm(), 1e-6 * u);
   EXPECT_THROW((void)solve_static(*b.body, ExtraField{}), InvalidArgument);
 }
@@ -172,7 +178,8 @@ TEST(GripperTrunk, CablesRunInsideTheGripper) {
 nlohmann::json run(Robot& robot, int steps) {
   Scene& s = robot.scene();
   qpcc::PivotingSolver solver;
-  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
+  Simulation sim(
+      s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
   for (int k = 1; k <= steps; ++k) {
     robot.update_targets(k, k * s.dt);
     robot.observe(sim.step());
@@ -190,7 +197,8 @@ TEST(TrunkCupWrapRobot, RefusesAMeshFile) {
 // The pre-grasp (~13 s in Release) and the settle phase (~2 s): the cup lying in the curl is held against
 // gravity by normal forces.
 TEST(TrunkCupWrapRobot, StartsWrappedAndHoldsTheCupInTheCurl) {
-  if (softinv::testing::kAddressSanitizer) GTEST_SKIP() << "skipped under AddressSanitizer (the pre-grasp's Newton solves)";
+  if (softinv::testing::kAddressSanitizer)
+    GTEST_SKIP() << "skipped under AddressSanitizer (the pre-grasp's Newton solves)";
   const auto robot = make_robot(RobotKind::TrunkCupWrap, {});
   EXPECT_EQ(robot->name(), "trunk-cup-wrap");
   // The pre-grasp has curled the trunk: the +y long cable is shortened and held (a curl of about 250°
