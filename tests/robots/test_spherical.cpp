@@ -9,6 +9,7 @@
 
 #include "core/compliance_backend.hpp"
 #include "core/errors.hpp"
+#include "tests/robots/run_on_cpu.hpp"
 #include "robots/robot_catalog.hpp"
 #include "robots/spherical.hpp"
 #include "solvers/pivoting.hpp"
@@ -24,19 +25,7 @@ constexpr double kPaperDofs = 3003.0;
 constexpr double kPaperContactVariables = 39.0;
 constexpr double kTableTolerance = 0.15;
 
-/// Runs `steps` steps on the cpu backend and the pivoting QPCC (Simulation::step throws NumericalError on a
-/// NaN; the final positions are checked finite again here) and returns the robot's measures.
-nlohmann::json run(Robot& robot, int steps) {
-  Scene& s = robot.scene();
-  qpcc::PivotingSolver solver;
-  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
-  for (int k = 1; k <= steps; ++k) {
-    robot.update_targets(k, k * s.dt);
-    robot.observe(sim.step());
-  }
-  EXPECT_TRUE(s.deformables.front()->x.allFinite());
-  return robot.measures();
-}
+nlohmann::json run(Robot& robot, int steps) { return testing::run_on_cpu(robot, steps); }
 
 TEST(SphericalRobot, SceneMatchesThePaper) {
   const auto robot = make_spherical_robot({});

@@ -7,6 +7,7 @@
 #include "core/collision_surface.hpp"
 #include "core/compliance_backend.hpp"
 #include "core/errors.hpp"
+#include "tests/robots/run_on_cpu.hpp"
 #include "robots/robot_catalog.hpp"
 #include "robots/trunk_cup.hpp"
 #include "solvers/pivoting.hpp"
@@ -32,18 +33,7 @@ constexpr double kSettleComErrorBar = 10.0;  // mm
 constexpr double kComErrorBar = 1.2;           // mm
 constexpr double kOrientationErrorBar = 1.2;   // degrees
 
-/// Runs `steps` steps on the cpu backend and the pivoting QPCC (Simulation::step throws on a NaN).
-nlohmann::json run(Robot& robot, int steps) {
-  Scene& s = robot.scene();
-  qpcc::PivotingSolver solver;
-  Simulation sim(s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
-  for (int k = 1; k <= steps; ++k) {
-    robot.update_targets(k, k * s.dt);
-    robot.observe(sim.step());
-  }
-  for (const auto& body : s.deformables) EXPECT_TRUE(body->x.allFinite());
-  return robot.measures();
-}
+nlohmann::json run(Robot& robot, int steps) { return testing::run_on_cpu(robot, steps); }
 
 TEST(TrunkCupRobot, DofsMatchTableII) {
   const auto robot = make_trunk_cup_robot({});

@@ -9,6 +9,7 @@
 #include "core/errors.hpp"
 #include "core/mesh_generation.hpp"
 #include "core/static_solver.hpp"
+#include "tests/robots/run_on_cpu.hpp"
 #include "robots/gripper_trunk.hpp"
 #include "robots/robot_catalog.hpp"
 #include "robots/trunk_cup.hpp"
@@ -174,19 +175,7 @@ TEST(GripperTrunk, CablesRunInsideTheGripper) {
   }
 }
 
-/// Runs `steps` steps on the cpu backend and the pivoting QPCC.
-nlohmann::json run(Robot& robot, int steps) {
-  Scene& s = robot.scene();
-  qpcc::PivotingSolver solver;
-  Simulation sim(
-      s, [](Index n) { return make_backend(BackendKind::Cpu, n); }, solver);
-  for (int k = 1; k <= steps; ++k) {
-    robot.update_targets(k, k * s.dt);
-    robot.observe(sim.step());
-  }
-  for (const auto& body : s.deformables) EXPECT_TRUE(body->x.allFinite());
-  return robot.measures();
-}
+nlohmann::json run(Robot& robot, int steps) { return testing::run_on_cpu(robot, steps); }
 
 TEST(TrunkCupWrapRobot, RefusesAMeshFile) {
   RobotOptions with_mesh;
