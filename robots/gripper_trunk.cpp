@@ -15,7 +15,7 @@ Vec3 at_azimuth(double r, double z, int k) {
 /// The route's heights, mm: 7 mm apart from 20 mm up to the first notch, then two per solid ring.
 std::vector<double> route_heights(const TrunkParams& p) {
   std::vector<double> z;
-  for (double h = 20.0; h < p.first_notch - 0.5 * p.notch_width - 1.0; h += 7.0) z.push_back(h);
+  for (int k = 0; 20.0 + 7.0 * k < p.first_notch - 0.5 * p.notch_width - 1.0; ++k) z.push_back(20.0 + 7.0 * k);
   for (int j = 0; j < p.notch_count; ++j) {
     const double c = p.first_notch + j * p.notch_pitch;
     for (const double dz : {5.5, 12.0}) {

@@ -181,7 +181,9 @@ Eigen::Vector2d free_curl_centre(DeformableBody& trunk, const CableActuator& cab
   const int lat = lateral_axis(plane);
   const Eigen::MatrixX3d& V = trunk.mesh().V;
   std::vector<Eigen::Vector2d> slices;
-  for (double z = from_z; z < V.col(2).maxCoeff(); z += 5.0) {
+  const double z_max = V.col(2).maxCoeff();
+  for (int k = 0; from_z + 5.0 * k < z_max; ++k) {
+    const double z = from_z + 5.0 * k;
     Eigen::Vector2d c = Eigen::Vector2d::Zero();
     int count = 0;
     for (Index i = 0; i < V.rows(); ++i) {

@@ -43,7 +43,7 @@ struct CableBox {
     body = std::make_unique<DeformableBody>(mesh, 500.0, 0.3, s);
     body->fix_nodes(nodes_in_box(mesh.V, Vec3(-1, -1, -1), Vec3(1e-6, 11, 11)));
     std::vector<Vec3> points;
-    for (double x = 10.0; x <= 58.0; x += 12.0) points.emplace_back(x, 8.0, 5.0);
+    for (int k = 0; k < 5; ++k) points.emplace_back(10.0 + 12.0 * k, 8.0, 5.0);
     cable =
         std::make_unique<CableActuator>(make_cable(mesh, 0, points, Vec3(-5.0, 8.0, 5.0), ActuatorLimits{}));
   }
