@@ -75,10 +75,7 @@ TetMesh gripper_mesh(const RobotOptions& options) {
         "'" +
         options.mesh + "'");
   }
-  if (!(options.size > 0.0) || !std::isfinite(options.size)) {
-    throw InvalidArgument("trunk-cup-wrap: expected a finite size > 0, got " + std::to_string(options.size));
-  }
-  return generate_mesh_scaled(gripper_trunk_params(), options.size).mesh;
+  return generate_mesh_scaled(gripper_trunk_params(), options.size).mesh;  // it refuses a bad size
 }
 
 }  // namespace

@@ -8,18 +8,11 @@
 
 #include "core/constraint_rows.hpp"
 #include "core/errors.hpp"
+#include "core/point_embedding.hpp"
 
 namespace softinv::robots {
 
 namespace {
-
-Vec3 position(const BodyPoint& p, const Eigen::VectorXd& x) {
-  Vec3 q = Vec3::Zero();
-  for (int a = 0; a < 4; ++a) {
-    if (p.nodes[a] >= 0) q += p.weights[a] * x.segment<3>(3 * p.nodes[a]);
-  }
-  return q;
-}
 
 /// The nodes of q1 − q0 (q1 = p1, q0 = p0 or a fixed point) with their net weights: at most 8.
 struct SegmentNodes {
@@ -41,9 +34,10 @@ void add_cable_hessian(const CableActuator& cable, const Eigen::VectorXd& x, dou
                        SparseMatrix& K) {
   std::vector<Eigen::Triplet<double>> triplets;
   const auto& pts = cable.points();
+  const std::vector<Eigen::VectorXd> xs{x};  // point_position's one-body argument
   for (std::size_t j = 0; j < pts.size(); ++j) {
-    const Vec3 q1 = position(pts[j], x);
-    const Vec3 q0 = j == 0 ? cable.pull_point().value_or(q1) : position(pts[j - 1], x);
+    const Vec3 q1 = point_position(pts[j], xs);
+    const Vec3 q0 = j == 0 ? cable.pull_point().value_or(q1) : point_position(pts[j - 1], xs);
     const double len = (q1 - q0).norm();
     if (len < 1e-9) continue;
     const Vec3 u = (q1 - q0) / len;
