@@ -62,7 +62,10 @@
 /// from that shape with the two +y cables held within wrap_hold of their wrapped shortening, and runs the
 /// default's phases, the pitch turning the cup about y (its axis swings in the horizontal plane). Measured
 /// (2026-12-25, cpu, 215 steps): held, centre of mass 0.82 ± 0.41 mm, but orientation 3.78 ± 2.28° (largest
-/// 7.5° for the 10° tilt): the curl follows the tilt only in part (paper/README.md).
+/// 7.5° for the 10° tilt): the curl follows the tilt only in part (paper/README.md). gpu-multifrontal and
+/// gpu-cudss on the H100 give the same (0.81 and 0.80 mm, 3.78 and 3.80°; W 0.85 and 1.37 ms against cpu's
+/// 2.08 on that host). A curl moved out on a long stem turns the cup, but holds it only at one setting
+/// (robots/experiments/README.md).
 
 #include <vector>
 
