@@ -80,6 +80,8 @@ class ActiveSet {
   void set_tolerances();
   [[nodiscard]] bool feasible() const;
   void build_working_set(bool use_states, bool require_on_bound);
+  /// build_working_set's rows and bounds, added with the factor's H Z deferred.
+  void add_working_rows(bool use_states, bool require_on_bound);
   bool project_onto_working_set();
   void iterate(int max_iterations);
 
@@ -229,6 +231,12 @@ bool ActiveSet::add_bound(Index p, Active state) {
 /// bounds and rows of the preferred working set (ws_.saved_rows/saved_bounds, saved by the caller before
 /// prepare()), and with require_on_bound only those x is on. Dependent ones are left out.
 void ActiveSet::build_working_set(bool use_states, bool require_on_bound) {
+  ws_.factor.begin_batch();
+  add_working_rows(use_states, require_on_bound);
+  ws_.factor.end_batch(HF());
+}
+
+void ActiveSet::add_working_rows(bool use_states, bool require_on_bound) {
   const Index m = p_.C.rows();
   for (Index i = 0; i < m; ++i) {
     if (p_.c_lower[i] == p_.c_upper[i] && std::isfinite(p_.c_lower[i])) add_row(i, Active::equality);

@@ -20,6 +20,7 @@ void WorkingSetFactor::reset(const Eigen::Ref<const Eigen::MatrixXd>& H, bool ze
     HQ_.resize(capacity, capacity);
     w_.resize(capacity);
   }
+  batch_ = false;
   Q_.topLeftCorner(n_, n_).setIdentity();
   if (zero_hessian_) HQ_.topLeftCorner(n_, n_).setZero();
   else HQ_.topLeftCorner(n_, n_) = H;  // H Q with Q = I
@@ -63,10 +64,16 @@ void WorkingSetFactor::append_rotated() {
     const double c = w_[i - 1] / r, s = w_[i] / r;
     w_[i - 1] = r;
     w_[i] = 0.0;
-    rotate_columns(i - 1, i, c, s, true);
+    rotate_columns(i - 1, i, c, s, !batch_);
   }
   R_.col(k_).head(k_ + 1) = w_.head(k_ + 1);
   ++k_;
+}
+
+void WorkingSetFactor::end_batch(const Eigen::Ref<const Eigen::MatrixXd>& H) {
+  batch_ = false;
+  if (zero_hessian_) return;
+  for (Index c = k_; c < n_; ++c) HQ_.col(c).head(n_).noalias() = H * Q_.col(c).head(n_);
 }
 
 void WorkingSetFactor::remove(Index j, const Eigen::Ref<const Eigen::MatrixXd>& H) {

@@ -24,6 +24,13 @@ class WorkingSetFactor {
   bool add(const Eigen::Ref<const Eigen::VectorXd>& a, double dependence_tolerance);
   /// Appends the unit normal e_p (a bound of free variable p).
   bool add_unit(Index p, double dependence_tolerance);
+  /// Between begin_batch() and end_batch(H), add() and add_unit() leave H Z stale, and end_batch computes
+  /// it once, H Z = H Q(:, k:n), O(n² (n − k)): cheaper than rotating it with every column added when a
+  /// working set is built from scratch (Givens rotations of H Q cost O(n (n − k)) for each of the k columns'
+  /// up to n − k rotations). Nothing else may read HZ() in between.
+  void begin_batch() { batch_ = true; }
+  /// @param[in] H  the Hessian given to reset()
+  void end_batch(const Eigen::Ref<const Eigen::MatrixXd>& H);
   /// Removes column j (0 ≤ j < k); the columns after it move down by one.
   /// @param[in] H  the Hessian given to reset() (for the column of H Z that the removal adds)
   void remove(Index j, const Eigen::Ref<const Eigen::MatrixXd>& H);
@@ -52,6 +59,7 @@ class WorkingSetFactor {
   Eigen::VectorXd w_;           ///< (capacity) Qᵀ a of the column being added
   Index n_ = 0, k_ = 0;
   bool zero_hessian_ = false;
+  bool batch_ = false;  ///< between begin_batch() and end_batch(): H Z not kept
 };
 
 }  // namespace softinv::qp
