@@ -73,6 +73,7 @@ void WorkingSetFactor::append_rotated() {
 void WorkingSetFactor::end_batch(const Eigen::Ref<const Eigen::MatrixXd>& H) {
   batch_ = false;
   if (zero_hessian_) return;
+  // Column by column: one matrix product H Q(:, k:n) allocates its blocking buffers (test_qpcc_alloc fails).
   for (Index c = k_; c < n_; ++c) HQ_.col(c).head(n_).noalias() = H * Q_.col(c).head(n_);
 }
 
