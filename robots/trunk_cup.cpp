@@ -302,6 +302,14 @@ double TrunkCupRobot::ErrorStat::stddev() const {
   return n > 0 ? std::sqrt(std::max(0.0, sq / n - mean() * mean())) : 0.0;
 }
 
+double in_plane_angle_deg(const Vec3& a, const Vec3& b, const Vec3& n) {
+  const Vec3 u = n.normalized();
+  const Vec3 pa = a - a.dot(u) * u;
+  const Vec3 pb = b - b.dot(u) * u;
+  if (pa.norm() == 0.0 || pb.norm() == 0.0) return 90.0;
+  return std::atan2(pa.cross(pb).norm(), pa.dot(pb)) * 180.0 / std::numbers::pi;
+}
+
 void TrunkCupRobot::observe(const StepRecord& record) {
   ++steps_;
   const Vec3 target = rotated(rest_barycentre_, pitch_);
@@ -312,6 +320,7 @@ void TrunkCupRobot::observe(const StepRecord& record) {
   const bool settling = steps_ <= scenario_.settle_steps;
   (settling ? settle_com_ : com_).add((c - target).norm());
   (settling ? settle_ori_ : ori_).add(o);
+  if (!settling) ori_plane_.add(in_plane_angle_deg(axis, target_axis, scenario_.tilt_axis));
   if (target.y() - c.y() > scenario_.drop_band) dropped_ = true;
   contacts_sum_ += record.contacts;
   contacts_max_ = std::max(contacts_max_, record.contacts);
@@ -331,6 +340,9 @@ nlohmann::json TrunkCupRobot::measures() const {
           {"orientation_error_mean_deg", ori_.mean()},
           {"orientation_error_std_deg", ori_.stddev()},
           {"orientation_error_max_deg", ori_.max},
+          {"orientation_error_plane_mean_deg", ori_plane_.mean()},
+          {"orientation_error_plane_std_deg", ori_plane_.stddev()},
+          {"orientation_error_plane_max_deg", ori_plane_.max},
           {"trajectory_steps", com_.n},
           {"settle_com_error_mean", settle_com_.mean()},
           {"settle_orientation_error_mean_deg", settle_ori_.mean()},

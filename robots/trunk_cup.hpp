@@ -139,14 +139,25 @@ struct TrunkCupScenario {
   [[nodiscard]] static TrunkCupScenario cradle();
 };
 
+/// The angle (degrees, in [0, 180]) between the projections of a and b onto the plane normal to n: Table I's
+/// orientation error "calculated on the plan of the greater displacement", where n is the axis the target
+/// turns about (the target's axis sweeps the plane normal to it). 90 where either projection is zero (an
+/// axis along n has no direction in that plane).
+/// @param[in] a, b  (3) axes, any length > 0
+/// @param[in] n  (3) the plane's normal, any length > 0
+double in_plane_angle_deg(const Vec3& a, const Vec3& b, const Vec3& n);
+
 /// The cup (chosen, the paper gives none): E = 1000 kPa, ν = 0.3, total mass 0.01 kg, Rayleigh 0.1 each,
 /// the trunk's gravity; generate_mesh_scaled(CupParams{}, size) (1255 nodes at size 1 within 15 %).
 /// Measures: cup_dropped, com_error_mean / _std / _max (‖cup barycentre − its target‖, mm),
 /// orientation_error_mean_deg / _std_deg / _max_deg (angle between the cup's axis, bottom-barycentre minus
-/// rim-barycentre, and the target's), all over the trajectory after the settle phase (trajectory_steps);
+/// rim-barycentre, and the target's, in 3-D), orientation_error_plane_mean_deg / _std_deg / _max_deg (Table
+/// I's definition: the same axes projected onto the plane the target's axis sweeps, in_plane_angle_deg), all
+/// over the trajectory after the settle phase (trajectory_steps);
 /// settle_com_error_mean and settle_orientation_error_mean_deg over the settle phase; contact counts over all
 /// steps (contact variables = 3 × contacts), mean sticking contacts, unsolved steps and the largest cable
 /// shortening.
+
 class TrunkCupRobot final : public Robot {
  public:
   explicit TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario& scenario = {});
@@ -202,6 +213,7 @@ class TrunkCupRobot final : public Robot {
   int steps_ = 0;
   bool dropped_ = false;
   ErrorStat com_, ori_, settle_com_, settle_ori_;
+  ErrorStat ori_plane_;  ///< Table I's orientation error: in the plane of the target axis's sweep
   Index contacts_sum_ = 0, contacts_max_ = 0, contacts_min_ = -1, sticking_sum_ = 0;
   int unsolved_steps_ = 0;
   double max_shortening_ = 0.0;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 
 #include "core/collision_surface.hpp"
@@ -112,6 +113,23 @@ TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
   EXPECT_LT(m["settle_com_error_mean"].get<double>(), kSettleComErrorBar);
   EXPECT_LT(m["com_error_mean"].get<double>(), kComErrorBar);
   EXPECT_LT(m["orientation_error_mean_deg"].get<double>(), kOrientationErrorBar);
+  // Table I's own definition: the angle in the plane the target's axis sweeps (in_plane_angle_deg).
+  EXPECT_LT(m["orientation_error_plane_mean_deg"].get<double>(), kOrientationErrorBar);
+}
+
+TEST(TrunkCupMeasure, InPlaneAngleIgnoresTheOutOfPlaneTilt) {
+  // Seeded random planes: b turned by θ about n, then a tilted out of the plane by φ; the in-plane angle is θ.
+  std::srand(7);
+  for (int k = 0; k < 50; ++k) {
+    const Vec3 n = Vec3::Random().normalized();
+    const Vec3 a0 = n.cross(Vec3::Random()).normalized();  // in the plane
+    const double theta = 0.05 + 2.0 * k / 50.0, phi = 0.4 * (k % 5) / 5.0;
+    const Vec3 b = Eigen::AngleAxisd(theta, n) * a0;
+    const Vec3 a = Eigen::AngleAxisd(phi, n.cross(a0).normalized()) * a0;  // tilted toward n
+    EXPECT_NEAR(in_plane_angle_deg(a * 3.0, b, n * 0.5), theta * 180.0 / std::numbers::pi, 1e-9);
+    EXPECT_NEAR(in_plane_angle_deg(b, b, n), 0.0, 1e-9);
+  }
+  EXPECT_EQ(in_plane_angle_deg(Vec3::UnitZ(), Vec3::UnitX(), Vec3::UnitZ()), 90.0);
 }
 
 TEST(TrunkRobot, TipReachesTheCircle) {
