@@ -158,26 +158,31 @@ std::string table2_markdown(const nlohmann::json& table2) {
 
 std::string table1_markdown(const nlohmann::json& table1) {
   std::ostringstream md;
-  md << "| backend | c. of mass mean (paper) | c. of mass stdev (paper) | orientation mean (paper) | orientation stdev "
+  md << "| backend | c. of mass mean (paper) | c. of mass stdev (paper) | orientation mean (paper) | "
+        "orientation stdev "
         "(paper) | in-plane orientation mean ± stdev | cup dropped |\n|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const auto& r : table1) {
     if (r["com_error_mean_mm"].is_null()) {
       md << "| " << r["backend"].get<std::string>()
-         << " | n/a (1.34) | n/a (0.37) | n/a (2.21) | n/a (1.60) | n/a | " << (r["cup_dropped"].get<bool>() ? "yes" : "no")
-         << " |\n";
+         << " | n/a (1.34) | n/a (0.37) | n/a (2.21) | n/a (1.60) | n/a | "
+         << (r["cup_dropped"].get<bool>() ? "yes" : "no") << " |\n";
       continue;
     }
-    std::snprintf(buf, sizeof buf, "| %s | %.3f mm (1.34) | %.3f mm (0.37) | %.3f° (2.21) | %.3f° (1.60) | %.3f ± %.3f° | %s |\n",
-                  r["backend"].get<std::string>().c_str(), r["com_error_mean_mm"].get<double>(),
-                  r["com_error_std_mm"].get<double>(), r["orientation_error_mean_deg"].get<double>(),
-                  r["orientation_error_std_deg"].get<double>(), r["orientation_error_plane_mean_deg"].get<double>(),
-                  r["orientation_error_plane_std_deg"].get<double>(), r["cup_dropped"].get<bool>() ? "yes" : "no");
+    std::snprintf(
+        buf, sizeof buf,
+        "| %s | %.3f mm (1.34) | %.3f mm (0.37) | %.3f° (2.21) | %.3f° (1.60) | %.3f ± %.3f° | %s |\n",
+        r["backend"].get<std::string>().c_str(), r["com_error_mean_mm"].get<double>(),
+        r["com_error_std_mm"].get<double>(), r["orientation_error_mean_deg"].get<double>(),
+        r["orientation_error_std_deg"].get<double>(), r["orientation_error_plane_mean_deg"].get<double>(),
+        r["orientation_error_plane_std_deg"].get<double>(), r["cup_dropped"].get<bool>() ? "yes" : "no");
     md << buf;
   }
   md << "\nTarget vs simulation over the trajectory, as the paper's Table I (left half); n/a: the run ended "
-        "before the trajectory began (inside the settle phase). The orientation columns give the 3-D angle between "
-        "the cup's axis and its target's; the in-plane column is Table I's own definition (\"calculated on the plan "
+        "before the trajectory began (inside the settle phase). The orientation columns give the 3-D angle "
+        "between "
+        "the cup's axis and its target's; the in-plane column is Table I's own definition (\"calculated on "
+        "the plan "
         "of the greater displacement\"): both axes projected onto the plane the target's axis sweeps.\n";
   return md.str();
 }

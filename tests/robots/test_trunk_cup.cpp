@@ -118,7 +118,8 @@ TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
 }
 
 TEST(TrunkCupMeasure, InPlaneAngleIgnoresTheOutOfPlaneTilt) {
-  // Seeded random planes: b turned by θ about n, then a tilted out of the plane by φ; the in-plane angle is θ.
+  // Seeded random planes: b turned by θ about n, then a tilted out of the plane by φ; the in-plane angle is
+  // θ.
   std::srand(7);
   for (int k = 0; k < 50; ++k) {
     const Vec3 n = Vec3::Random().normalized();
