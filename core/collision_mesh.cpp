@@ -2,6 +2,7 @@
 #include "core/collision_mesh.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "core/collision_point_triangle.hpp"
 #include "core/contact_frame.hpp"
 #include "core/errors.hpp"
+#include "core/surface_signed_distance.hpp"
 
 namespace softinv {
 namespace {
@@ -31,8 +33,10 @@ PointTriangleResult point_to(const CollisionSurface& s, const Vec3& p, Index f) 
   return closest_point_on_triangle(p, s.corner(f, 0), s.corner(f, 1), s.corner(f, 2));
 }
 
-ContactPoint make_contact(const Vec3& p, Index node, int body_a, const Closest& best, const CollisionSurface& b,
-                          const ProximityParams& params) {
+/// The contact of node p on its closest triangle. `inside`: p is inside body b (pseudo-normal sign): the
+/// gap is −|p − q| and the normal points from p to the surface; otherwise the side is the face normal's.
+ContactPoint make_contact(const Vec3& p, Index node, int body_a, const Closest& best,
+                          const CollisionSurface& b, const ProximityParams& params, bool inside = false) {
   ContactPoint c;
   c.a.body = body_a;
   c.a.nodes = {node, -1, -1, -1};
@@ -48,7 +52,7 @@ ContactPoint make_contact(const Vec3& p, Index node, int body_a, const Closest& 
   const Vec3 nf = b.triangle_normal(best.triangle);
   const Vec3 d = p - q;
   const double dist = std::sqrt(best.result.distance_squared);
-  const double s = nf.dot(d) < 0.0 ? -1.0 : 1.0;
+  const double s = inside || nf.dot(d) < 0.0 ? -1.0 : 1.0;
   const bool use_face = best.result.feature == TriangleFeature::Face || dist == 0.0;
   c.normal = use_face ? nf : Vec3(s * d / dist);
   if (c.normal.squaredNorm() == 0.0) c.normal = Vec3(d / dist);  // degenerate triangle: no face normal
@@ -56,6 +60,25 @@ ContactPoint make_contact(const Vec3& p, Index node, int body_a, const Closest& 
   c.gap = s * dist - params.contact_distance;
   set_default_tangents(c);
   return c;
+}
+
+/// Whether a node beyond the alarm distance is a deep contact: within params.penetration_depth of its
+/// closest triangle and inside body b.
+bool is_deep(const Vec3& p, const Closest& best, const CollisionSurface& b, const ProximityParams& params) {
+  if (!(params.penetration_depth > 0.0) || best.triangle < 0) return false;
+  if (best.result.distance_squared > params.penetration_depth * params.penetration_depth) return false;
+  return pseudo_normal(b, best.triangle, best.result.feature).dot(p - best.result.closest) < 0.0;
+}
+
+/// Appends node's contact when it is within the alarm distance or a deep contact.
+void add_if_contact(const Vec3& p, Index node, int body_a, const Closest& best, const CollisionSurface& b,
+                    const ProximityParams& params, ContactList& contacts) {
+  if (best.triangle < 0) return;
+  if (best.result.distance_squared < params.alarm_distance * params.alarm_distance) {
+    contacts.push_back(make_contact(p, node, body_a, best, b, params));
+  } else if (is_deep(p, best, b, params)) {
+    contacts.push_back(make_contact(p, node, body_a, best, b, params, true));
+  }
 }
 
 void check_inputs(const Eigen::VectorXd& x_a, std::span<const Index> nodes_a, int body_a,
@@ -73,18 +96,16 @@ void check_inputs(const Eigen::VectorXd& x_a, std::span<const Index> nodes_a, in
 ContactList mesh_contacts(const Eigen::VectorXd& x_a, std::span<const Index> nodes_a, int body_a,
                           const CollisionSurface& surface_b, const ProximityParams& params) {
   check_inputs(x_a, nodes_a, body_a, surface_b, params);
-  const double alarm2 = params.alarm_distance * params.alarm_distance;
+  const double radius = std::max(params.alarm_distance, params.penetration_depth);
   ContactList contacts;
   std::vector<Index> tris;
   for (const Index node : nodes_a) {
     const Vec3 p = node_position(x_a, node);
     tris.clear();
-    surface_b.candidates(p, params.alarm_distance, tris);
+    surface_b.candidates(p, radius, tris);
     Closest best;
     for (const Index f : tris) keep_closer(best, f, point_to(surface_b, p, f));
-    if (best.triangle >= 0 && best.result.distance_squared < alarm2) {
-      contacts.push_back(make_contact(p, node, body_a, best, surface_b, params));
-    }
+    add_if_contact(p, node, body_a, best, surface_b, params, contacts);
   }
   return contacts;
 }
@@ -92,15 +113,12 @@ ContactList mesh_contacts(const Eigen::VectorXd& x_a, std::span<const Index> nod
 ContactList mesh_contacts_brute_force(const Eigen::VectorXd& x_a, std::span<const Index> nodes_a, int body_a,
                                       const CollisionSurface& surface_b, const ProximityParams& params) {
   check_inputs(x_a, nodes_a, body_a, surface_b, params);
-  const double alarm2 = params.alarm_distance * params.alarm_distance;
   ContactList contacts;
   for (const Index node : nodes_a) {
     const Vec3 p = node_position(x_a, node);
     Closest best;
     for (Index f = 0; f < surface_b.triangles().rows(); ++f) keep_closer(best, f, point_to(surface_b, p, f));
-    if (best.triangle >= 0 && best.result.distance_squared < alarm2) {
-      contacts.push_back(make_contact(p, node, body_a, best, surface_b, params));
-    }
+    add_if_contact(p, node, body_a, best, surface_b, params, contacts);
   }
   return contacts;
 }

@@ -13,7 +13,11 @@
 namespace softinv {
 
 /// At most one contact per node of A: the closest triangle of B (ties go to the lower triangle index),
-/// when the unsigned distance to it is below the alarm distance.
+/// when the unsigned distance to it is below the alarm distance; and, where params.penetration_depth > 0,
+/// when the node is inside B (the angle-weighted pseudo-normal of the closest feature,
+/// core/surface_signed_distance.hpp) at most penetration_depth from its surface. Such a deep node has s = −1
+/// whatever n_f says (on an edge or corner n_f's sign can be wrong; the pseudo-normal's is not on a closed
+/// surface).
 ///
 /// Contact: a = the node (body_a, weight 1), b = the closest point q on B's triangle (barycentric on its
 /// nodes). Sign and normal: s = sign(n_f·(p − q)) with n_f the triangle's outward normal (+ when 0); on the

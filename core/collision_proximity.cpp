@@ -17,6 +17,11 @@ void validate_proximity(const ProximityParams& params) {
         << contact << ", alarm_distance " << alarm;
     throw InvalidArgument(msg.str());
   }
+  if (!(std::isfinite(params.penetration_depth) && params.penetration_depth >= 0.0)) {
+    std::ostringstream msg;
+    msg << "proximity: expected 0 <= penetration_depth < inf, got " << params.penetration_depth;
+    throw InvalidArgument(msg.str());
+  }
 }
 
 void check_node_positions(const Eigen::VectorXd& x, std::span<const Index> nodes, int body,

@@ -20,9 +20,14 @@ namespace softinv {
 struct ProximityParams {
   double alarm_distance = 1.0;    ///< pairs closer than this become contacts, mm
   double contact_distance = 0.0;  ///< distance the contact constraint keeps, mm
+  /// Mesh against mesh only (mesh_contacts): a node inside the other body, farther than the alarm distance
+  /// from its surface but at most this deep, also becomes a contact, with a negative gap, so that a node
+  /// that went through the surface in one step is pushed back out rather than lost. 0 (default): SOFA's
+  /// proximity method, nodes within the alarm distance only. mm, finite, ≥ 0.
+  double penetration_depth = 0.0;
 };
 
-/// Throws InvalidArgument unless 0 ≤ contact_distance ≤ alarm_distance < ∞.
+/// Throws InvalidArgument unless 0 ≤ contact_distance ≤ alarm_distance < ∞ and 0 ≤ penetration_depth < ∞.
 void validate_proximity(const ProximityParams& params);
 
 /// Position of node i in a flattened position vector: x[3i, 3i + 3), mm.

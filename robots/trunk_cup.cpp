@@ -15,6 +15,7 @@
 #include "core/mesh_generation.hpp"
 #include "core/mesh_io.hpp"
 #include "core/point_subsampling.hpp"
+#include "core/surface_signed_distance.hpp"
 #include "robots/gripper_trunk.hpp"
 #include "robots/robot_catalog.hpp"
 #include "robots/trunk_wrap.hpp"
@@ -33,6 +34,8 @@ constexpr double kMinTrunkLength = 100.0;  // mm: a mesh shorter than this is no
 // starts this much above the highest trunk node under it, so that no trunk node starts inside the wall between
 // two of its nodes (the alarm distance, 0.6 mm, still makes them contacts from the first step).
 constexpr double kPlacementMargin = 0.15;  // mm
+constexpr double kPenetrationSearch =
+    11.0;  // mm: the depth to which the measures see cup nodes inside the trunk
 
 Vec3 mean_of(const Eigen::VectorXd& x, const std::vector<Index>& nodes) {
   Vec3 s = Vec3::Zero();
@@ -252,6 +255,9 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
     scene_.effectors.push_back(std::move(e));
   }
   add_contacts(trunk, cup, contact_spacing(options));
+  trunk_surface_ = std::make_unique<CollisionSurface>(0, trunk.surface, trunk_body->x);
+  cup_surface_nodes_ = surface_nodes(cup.surface);
+  initial_penetration_ = penetration(*trunk_surface_, cup_body->x, cup_surface_nodes_, kPenetrationSearch);
   scene_.deformables.push_back(std::move(trunk_body));
   scene_.deformables.push_back(std::move(cup_body));
   scene_.control.energy_weight = scenario.energy_weight;
@@ -321,6 +327,11 @@ void TrunkCupRobot::observe(const StepRecord& record) {
   (settling ? settle_com_ : com_).add((c - target).norm());
   (settling ? settle_ori_ : ori_).add(o);
   if (!settling) ori_plane_.add(in_plane_angle_deg(axis, target_axis, scenario_.tilt_axis));
+  trunk_surface_->update(scene_.deformables[0]->x);
+  const Penetration pen =
+      penetration(*trunk_surface_, scene_.deformables[1]->x, cup_surface_nodes_, kPenetrationSearch);
+  penetration_depth_.add(pen.max_depth);
+  penetrating_nodes_max_ = std::max(penetrating_nodes_max_, pen.nodes);
   if (target.y() - c.y() > scenario_.drop_band) dropped_ = true;
   contacts_sum_ += record.contacts;
   contacts_max_ = std::max(contacts_max_, record.contacts);
@@ -352,7 +363,12 @@ nlohmann::json TrunkCupRobot::measures() const {
           {"max_contacts", contacts_max_},
           {"min_contacts", std::max<Index>(contacts_min_, 0)},
           {"unsolved_steps", unsolved_steps_},
-          {"max_cable_shortening", max_shortening_}};
+          {"max_cable_shortening", max_shortening_},
+          {"initial_penetration_depth", initial_penetration_.max_depth},
+          {"initial_penetrating_nodes", initial_penetration_.nodes},
+          {"penetration_depth_mean", penetration_depth_.mean()},
+          {"penetration_depth_max", penetration_depth_.max},
+          {"penetrating_nodes_max", penetrating_nodes_max_}};
 }
 
 std::unique_ptr<Robot> make_trunk_cup_robot(const RobotOptions& options) {

@@ -67,10 +67,13 @@
 /// 2.08 on that host). A curl moved out on a long stem turns the cup, but holds it only at one setting
 /// (robots/experiments/README.md).
 
+#include <memory>
 #include <vector>
 
+#include "core/collision_surface.hpp"
 #include "core/deformable_body.hpp"
 #include "core/mesh.hpp"
+#include "core/surface_signed_distance.hpp"
 #include "robots/robot.hpp"
 
 namespace softinv::robots {
@@ -156,7 +159,9 @@ double in_plane_angle_deg(const Vec3& a, const Vec3& b, const Vec3& n);
 /// over the trajectory after the settle phase (trajectory_steps);
 /// settle_com_error_mean and settle_orientation_error_mean_deg over the settle phase; contact counts over all
 /// steps (contact variables = 3 × contacts), mean sticking contacts, unsolved steps and the largest cable
-/// shortening.
+/// shortening; penetration_depth_mean / _max (mm, each step's deepest cup surface node inside the trunk,
+/// searched to kPenetrationSearch = 11 mm, the gripper's radius) and penetrating_nodes_max: a contact model
+/// that loses nodes shows here; initial_penetration_depth and initial_penetrating_nodes at the start.
 
 class TrunkCupRobot final : public Robot {
  public:
@@ -217,6 +222,12 @@ class TrunkCupRobot final : public Robot {
   Index contacts_sum_ = 0, contacts_max_ = 0, contacts_min_ = -1, sticking_sum_ = 0;
   int unsolved_steps_ = 0;
   double max_shortening_ = 0.0;
+  // the cup's surface nodes inside the trunk (core/surface_signed_distance.hpp), each step
+  std::unique_ptr<CollisionSurface> trunk_surface_;
+  std::vector<Index> cup_surface_nodes_;
+  ErrorStat penetration_depth_;
+  Penetration initial_penetration_;  ///< at the start (the placement)
+  Index penetrating_nodes_max_ = 0;
 };
 
 }  // namespace softinv::robots

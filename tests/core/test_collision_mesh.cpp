@@ -96,6 +96,48 @@ TEST(MeshContacts, NodeAboveAFaceGetsTheAnalyticGap) {
   }
 }
 
+TEST(MeshContacts, TreeEqualsBruteForceWithDeepContacts) {
+  // The same placements through the cup's wall, now also catching the nodes inside it beyond the alarm.
+  const TetMesh cup = generate_cup(CupParams{}, CupParams::default_size);
+  const TetMesh box = generate_box(BoxParams{60, 12, 12}, 3.0);
+  std::mt19937 rng(12);
+  CollisionSurface cup_surface(1, cup.surface, flatten(cup.V));
+  const ProximityParams params{0.6, 0.0, 3.0};
+  Index deep = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const Vec3 t(-30.0 + 8.0 * trial, -6.0 - 22.0 * (trial % 2), 20.0 + 3.0 * trial);
+    const Eigen::VectorXd xa = moved(box.V, Mat3::Identity(), t, 0.3, rng);
+    const std::vector<Index> nodes = surface_nodes(box.surface);
+    const ContactList fast = mesh_contacts(xa, nodes, 0, cup_surface, params);
+    expect_same_contacts(fast, mesh_contacts_brute_force(xa, nodes, 0, cup_surface, params));
+    for (const ContactPoint& c : fast) {
+      EXPECT_LE(std::abs(c.gap), params.penetration_depth + kTol);
+      if (c.gap <= -params.alarm_distance) ++deep;
+      EXPECT_NEAR(c.normal.dot(c.a.fixed_position - c.b.fixed_position), c.gap, kTol);
+    }
+  }
+  EXPECT_GT(deep, 5) << "the wall (3 mm) must hold nodes deeper than the alarm for the test to mean anything";
+}
+
+TEST(MeshContacts, DeepNodeInsideGetsANegativeGapOnlyWithPenetrationDepth) {
+  const TetMesh box = generate_box(BoxParams{10, 10, 10}, 2.5);
+  const CollisionSurface surface(1, box.surface, flatten(box.V));
+  // 2 mm below the top face (inside), 2 mm above it (outside), and 4.5 mm inside (beyond the depth).
+  Eigen::VectorXd xa(9);
+  xa << 3.3, 4.1, 8.0, 6.2, 6.9, 12.0, 5.0, 5.0, 5.5;
+  const std::vector<Index> nodes{0, 1, 2};
+  EXPECT_TRUE(mesh_contacts(xa, nodes, 0, surface, ProximityParams{0.6, 0.0}).empty());
+  const ContactList c = mesh_contacts(xa, nodes, 0, surface, ProximityParams{0.6, 0.1, 3.0});
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].a.nodes[0], 0);
+  EXPECT_NEAR(c[0].gap, -2.0 - 0.1, kTol);
+  EXPECT_NEAR((c[0].normal - Vec3::UnitZ()).norm(), 0.0, kTol);
+  EXPECT_THROW((void)mesh_contacts(xa, nodes, 0, surface, ProximityParams{0.6, 0.0, -1.0}), InvalidArgument);
+  EXPECT_THROW((void)mesh_contacts(xa, nodes, 0, surface,
+                                   ProximityParams{0.6, 0.0, std::numeric_limits<double>::quiet_NaN()}),
+               InvalidArgument);
+}
+
 TEST(MeshContacts, AlarmDistanceIsStrict) {
   const TetMesh box = generate_box(BoxParams{10, 10, 10}, 5.0);
   const CollisionSurface surface(1, box.surface, flatten(box.V));
