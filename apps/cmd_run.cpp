@@ -28,6 +28,7 @@ struct RunCommandOptions {
   double contact_spacing = -1.0;
   double contact_energy_weight = 0.0;
   double friction = 0.0;
+  double penetration_depth = -1.0;
   bool no_slip = false;
   std::string out = "run-out";
   int dump_qpcc = -1;
@@ -82,6 +83,7 @@ void run_command(const RunCommandOptions& o) {
   robot->scene().control.contact_energy_weight = o.contact_energy_weight;
   if (o.friction > 0.0) robot->scene().control.friction_coefficient = o.friction;
   robot->scene().control.friction_sliding = !o.no_slip;
+  if (o.penetration_depth >= 0.0) robot->scene().proximity.penetration_depth = o.penetration_depth;
   robots::RunOptions run;
   run.backend = parse_backend_kind(o.backend);
   run.solver = o.solver;
@@ -132,6 +134,11 @@ void add_run_command(CLI::App& app) {
       "--no-slip", o->no_slip,
       "with --friction: the QPCC may not let a contact slide; it sticks within the friction pyramid or "
       "is inactive, so the actuation keeps a grasp from slipping");
+  cmd->add_option(
+         "--penetration-depth", o->penetration_depth,
+         "mesh contacts: a node inside the other body up to this deep (mm) beyond the alarm distance also "
+         "becomes a contact (default: the robot's, 0 = SOFA's proximity, the alarm distance only)")
+      ->check(CLI::Range(0.0, 1e3));
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--dump-qpcc", o->dump_qpcc, "write the QPCC of this step (softinv-qpcc-1)");
   cmd->add_option("--frame-every", o->frame_every, "VTU frame every N steps (0: none)")->capture_default_str();

@@ -66,6 +66,15 @@
 /// gpu-cudss on the H100 give the same (0.81 and 0.80 mm, 3.78 and 3.80°; W 0.85 and 1.37 ms against cpu's
 /// 2.08 on that host). A curl moved out on a long stem turns the cup, but holds it only at one setting
 /// (robots/experiments/README.md).
+/// **Not a valid grasp** (found 2026-12-25, twenty-fourth session, with the penetration measures): the curl's
+/// fitted centre puts the cup over the gripper's solid stem next to the fixed base, and at the start 71 of
+/// the cup's surface nodes are inside the trunk, 6.2 mm deep at most (the penalty cylinder cannot push the
+/// fixed nodes out of the way). During the run up to 129 nodes are inside, 10.0 mm deep. SOFA's proximity
+/// method (contacts within the 0.6 mm alarm distance) never sees them, and the cup is held by the overlap.
+/// With those nodes made contacts (`--penetration-depth 5`) the trunk throws the cup out and drops it; so
+/// does every long-stem variant, which starts clear (0.4 mm) but sinks 10 mm in. The numbers above are those
+/// of the overlapping run; the scenario stays as a benchmark of the backends and the QPCC at the paper's
+/// trunk-and-cup size, not as a grasp.
 
 #include <memory>
 #include <vector>

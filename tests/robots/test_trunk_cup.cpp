@@ -34,6 +34,8 @@ constexpr double kSettleComErrorBar = 10.0;  // mm
 constexpr double kComErrorBar = 1.2;           // mm
 constexpr double kOrientationErrorBar = 1.2;   // degrees
 
+constexpr double kPenetrationBar = 1.5;       // mm, half the cup's wall
+
 nlohmann::json run(Robot& robot, int steps) { return testing::run_on_cpu(robot, steps); }
 
 TEST(TrunkCupRobot, DofsMatchTableII) {
@@ -113,6 +115,10 @@ TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
   EXPECT_LT(m["settle_com_error_mean"].get<double>(), kSettleComErrorBar);
   EXPECT_LT(m["com_error_mean"].get<double>(), kComErrorBar);
   EXPECT_LT(m["orientation_error_mean_deg"].get<double>(), kOrientationErrorBar);
+  // No cup node deeper inside the trunk than half the cup's 3 mm wall (measured 0.96 mm, 6 nodes at most):
+  // deeper, the proximity contacts would be losing nodes and the grasp would rest on overlap.
+  EXPECT_EQ(m["initial_penetrating_nodes"].get<int>(), 0);
+  EXPECT_LT(m["penetration_depth_max"].get<double>(), kPenetrationBar);
   // Table I's own definition: the angle in the plane the target's axis sweeps (in_plane_angle_deg).
   EXPECT_LT(m["orientation_error_plane_mean_deg"].get<double>(), kOrientationErrorBar);
 }

@@ -184,7 +184,10 @@ TEST(TrunkCupWrapRobot, RefusesAMeshFile) {
 }
 
 // The pre-grasp (~13 s in Release) and the settle phase (~2 s): the cup lying in the curl is held against
-// gravity by normal forces.
+// gravity under SOFA's proximity contacts, but by an overlap they do not see (robots/trunk_cup.hpp): the
+// placement puts 71 of the cup's surface nodes inside the trunk's stem, 6.2 mm deep. The penetration
+// measures must report it; when a placement clears the stem, these two expectations fail, and the robot's
+// documentation (trunk_cup.hpp, paper/README.md, README.md) must change with them.
 TEST(TrunkCupWrapRobot, StartsWrappedAndHoldsTheCupInTheCurl) {
   if (softinv::testing::kAddressSanitizer)
     GTEST_SKIP() << "skipped under AddressSanitizer (the pre-grasp's Newton solves)";
@@ -202,6 +205,8 @@ TEST(TrunkCupWrapRobot, StartsWrappedAndHoldsTheCupInTheCurl) {
   // Measured 28-33 contacts on average over the full scenario; fewer than 10 is no longer a wrap.
   EXPECT_GT(m["mean_contacts"].get<double>(), 10.0);
   EXPECT_GT(m["min_contacts"].get<double>(), 0.0);
+  EXPECT_GT(m["initial_penetrating_nodes"].get<int>(), 20);
+  EXPECT_GT(m["initial_penetration_depth"].get<double>(), 3.0);  // deeper than the cup's wall is thick
 }
 
 }  // namespace
