@@ -34,7 +34,7 @@ constexpr double kSettleComErrorBar = 10.0;  // mm
 constexpr double kComErrorBar = 1.2;           // mm
 constexpr double kOrientationErrorBar = 1.2;   // degrees
 
-constexpr double kPenetrationBar = 1.5;       // mm, half the cup's wall
+constexpr double kPenetrationBar = 1.5;  // mm, half the cup's wall
 
 nlohmann::json run(Robot& robot, int steps) { return testing::run_on_cpu(robot, steps); }
 
