@@ -257,6 +257,8 @@ TrunkCupRobot::TrunkCupRobot(const RobotOptions& options, const TrunkCupScenario
   add_contacts(trunk, cup, contact_spacing(options));
   trunk_surface_ = std::make_unique<CollisionSurface>(0, trunk.surface, trunk_body->x);
   cup_surface_nodes_ = surface_nodes(cup.surface);
+  cup_surface_ = std::make_unique<CollisionSurface>(1, cup.surface, cup_body->x);
+  trunk_surface_nodes_ = surface_nodes(trunk.surface);
   initial_penetration_ = penetration(*trunk_surface_, cup_body->x, cup_surface_nodes_, kPenetrationSearch);
   scene_.deformables.push_back(std::move(trunk_body));
   scene_.deformables.push_back(std::move(cup_body));
@@ -332,6 +334,10 @@ void TrunkCupRobot::observe(const StepRecord& record) {
       penetration(*trunk_surface_, scene_.deformables[1]->x, cup_surface_nodes_, kPenetrationSearch);
   penetration_depth_.add(pen.max_depth);
   penetrating_nodes_max_ = std::max(penetrating_nodes_max_, pen.nodes);
+  cup_surface_->update(scene_.deformables[1]->x);
+  const Penetration back = penetration(*cup_surface_, scene_.deformables[0]->x, trunk_surface_nodes_, kPenetrationSearch);
+  trunk_penetration_depth_.add(back.max_depth);
+  trunk_penetrating_nodes_max_ = std::max(trunk_penetrating_nodes_max_, back.nodes);
   if (target.y() - c.y() > scenario_.drop_band) dropped_ = true;
   contacts_sum_ += record.contacts;
   contacts_max_ = std::max(contacts_max_, record.contacts);
@@ -368,7 +374,10 @@ nlohmann::json TrunkCupRobot::measures() const {
           {"initial_penetrating_nodes", initial_penetration_.nodes},
           {"penetration_depth_mean", penetration_depth_.mean()},
           {"penetration_depth_max", penetration_depth_.max},
-          {"penetrating_nodes_max", penetrating_nodes_max_}};
+          {"penetrating_nodes_max", penetrating_nodes_max_},
+          {"trunk_penetration_depth_mean", trunk_penetration_depth_.mean()},
+          {"trunk_penetration_depth_max", trunk_penetration_depth_.max},
+          {"trunk_penetrating_nodes_max", trunk_penetrating_nodes_max_}};
 }
 
 std::unique_ptr<Robot> make_trunk_cup_robot(const RobotOptions& options) {

@@ -170,7 +170,9 @@ double in_plane_angle_deg(const Vec3& a, const Vec3& b, const Vec3& n);
 /// steps (contact variables = 3 × contacts), mean sticking contacts, unsolved steps and the largest cable
 /// shortening; penetration_depth_mean / _max (mm, each step's deepest cup surface node inside the trunk,
 /// searched to kPenetrationSearch = 11 mm, the gripper's radius) and penetrating_nodes_max: a contact model
-/// that loses nodes shows here; initial_penetration_depth and initial_penetrating_nodes at the start.
+/// that loses nodes shows here; initial_penetration_depth and initial_penetrating_nodes at the start;
+/// trunk_penetration_depth_mean / _max and trunk_penetrating_nodes_max the same for the trunk's surface nodes
+/// inside the cup, which the one-way contacts (the cup's nodes against the trunk's triangles) do not test.
 
 class TrunkCupRobot final : public Robot {
  public:
@@ -236,6 +238,11 @@ class TrunkCupRobot final : public Robot {
   std::vector<Index> cup_surface_nodes_;
   ErrorStat penetration_depth_;
   Penetration initial_penetration_;  ///< at the start (the placement)
+  // and the trunk's surface nodes inside the cup (the contacts test only the cup's nodes)
+  std::unique_ptr<CollisionSurface> cup_surface_;
+  std::vector<Index> trunk_surface_nodes_;
+  ErrorStat trunk_penetration_depth_;
+  Index trunk_penetrating_nodes_max_ = 0;
   Index penetrating_nodes_max_ = 0;
 };
 

@@ -119,6 +119,9 @@ TEST(TrunkCupRobot, HoldsAndTiltsTheCup) {
   // deeper, the proximity contacts would be losing nodes and the grasp would rest on overlap.
   EXPECT_EQ(m["initial_penetrating_nodes"].get<int>(), 0);
   EXPECT_LT(m["penetration_depth_max"].get<double>(), kPenetrationBar);
+  // The trunk's nodes, which the one-way contacts do not test, sink into the cup's wall (measured 1.15 mm at
+  // most, 10 nodes) but do not pass through it.
+  EXPECT_LT(m["trunk_penetration_depth_max"].get<double>(), kPenetrationBar);
   // Table I's own definition: the angle in the plane the target's axis sweeps (in_plane_angle_deg).
   EXPECT_LT(m["orientation_error_plane_mean_deg"].get<double>(), kOrientationErrorBar);
 }
