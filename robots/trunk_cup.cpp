@@ -335,7 +335,8 @@ void TrunkCupRobot::observe(const StepRecord& record) {
   penetration_depth_.add(pen.max_depth);
   penetrating_nodes_max_ = std::max(penetrating_nodes_max_, pen.nodes);
   cup_surface_->update(scene_.deformables[1]->x);
-  const Penetration back = penetration(*cup_surface_, scene_.deformables[0]->x, trunk_surface_nodes_, kPenetrationSearch);
+  const Penetration back =
+      penetration(*cup_surface_, scene_.deformables[0]->x, trunk_surface_nodes_, kPenetrationSearch);
   trunk_penetration_depth_.add(back.max_depth);
   trunk_penetrating_nodes_max_ = std::max(trunk_penetrating_nodes_max_, back.nodes);
   if (target.y() - c.y() > scenario_.drop_band) dropped_ = true;
