@@ -6,6 +6,7 @@
 /// arrangement the tree was built for (rebuild then).
 
 #include <Eigen/Geometry>
+#include <utility>
 #include <vector>
 
 #include "core/types.hpp"
@@ -30,6 +31,13 @@ class AabbTree {
   /// @param[in] p  point, mm; @param[in] radius  ≥ 0, mm
   void query_ball(const Vec3& p, double radius, std::vector<Index>& out) const;
 
+  /// The primitive nearest to p within `radius`, by branch and bound (nearer child first, boxes farther than
+  /// the best so far pruned): `squared_distance(i)` is primitive i's exact squared distance to p, mm². Ties
+  /// go to the lower primitive index, so the answer is that of testing every primitive within `radius`.
+  /// @returns {index, squared distance}, index −1 when no primitive is within `radius`
+  template <class SquaredDistance>
+  std::pair<Index, double> nearest(const Vec3& p, double radius, SquaredDistance&& squared_distance) const;
+
   [[nodiscard]] Index num_primitives() const { return static_cast<Index>(order_.size()); }
   [[nodiscard]] Index num_nodes() const { return static_cast<Index>(nodes_.size()); }
   /// The box of the whole tree (empty when there are no primitives).
@@ -48,5 +56,38 @@ class AabbTree {
   std::vector<Index> order_;  ///< primitive indices, permuted so each leaf holds a contiguous range
   int leaf_size_ = 4;
 };
+
+template <class SquaredDistance>
+std::pair<Index, double> AabbTree::nearest(const Vec3& p, double radius,
+                                           SquaredDistance&& squared_distance) const {
+  Index best = -1;
+  double best_d2 = radius * radius;
+  if (nodes_.empty()) return {best, best_d2};
+  Index stack[64];  // depth ≤ log2(#P) + 1 for a median-split tree
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Index n = stack[--top];
+    const Node& node = nodes_[static_cast<std::size_t>(n)];
+    if (node.box.squaredExteriorDistance(p) > best_d2) continue;
+    if (node.right < 0) {
+      for (Index k = node.begin; k < node.end; ++k) {
+        const Index i = order_[static_cast<std::size_t>(k)];
+        const double d2 = squared_distance(i);
+        if (d2 < best_d2 || (d2 == best_d2 && (best < 0 || i < best))) {
+          best = i;
+          best_d2 = d2;
+        }
+      }
+      continue;
+    }
+    const Index left = n + 1, right = node.right;
+    const bool left_first = nodes_[static_cast<std::size_t>(left)].box.squaredExteriorDistance(p) <=
+                            nodes_[static_cast<std::size_t>(right)].box.squaredExteriorDistance(p);
+    stack[top++] = left_first ? right : left;  // the nearer child is popped first
+    stack[top++] = left_first ? left : right;
+  }
+  return {best, best_d2};
+}
 
 }  // namespace softinv

@@ -29,6 +29,8 @@ class CollisionSurface {
   /// Candidate triangles within `radius` of p (a superset; see AabbTree::query_ball), appended to out.
   void candidates(const Vec3& p, double radius, std::vector<Index>& out) const { tree_.query_ball(p, radius, out); }
 
+  /// The tree over the triangles at the current positions.
+  [[nodiscard]] const AabbTree& tree() const { return tree_; }
   [[nodiscard]] int body() const { return body_; }
   [[nodiscard]] const Eigen::MatrixX3i& triangles() const { return F_; }
   [[nodiscard]] const Eigen::VectorXd& positions() const { return x_; }

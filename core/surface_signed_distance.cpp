@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 namespace softinv {
@@ -75,19 +76,15 @@ Vec3 pseudo_normal(const CollisionSurface& surface, Index f, TriangleFeature fea
 
 std::optional<SurfaceDistance> signed_distance_to_surface(const CollisionSurface& surface, const Vec3& p,
                                                           double radius) {
-  std::vector<Index> tris;
-  surface.candidates(p, radius, tris);
+  const auto closest = [&](Index f) {
+    return closest_point_on_triangle(p, surface.corner(f, 0), surface.corner(f, 1), surface.corner(f, 2));
+  };
+  const auto [f, d2] =
+      surface.tree().nearest(p, radius, [&](Index g) { return closest(g).distance_squared; });
+  if (f < 0) return std::nullopt;
   SurfaceDistance best;
-  for (const Index f : tris) {
-    const PointTriangleResult r =
-        closest_point_on_triangle(p, surface.corner(f, 0), surface.corner(f, 1), surface.corner(f, 2));
-    if (best.triangle < 0 || r.distance_squared < best.closest.distance_squared ||
-        (r.distance_squared == best.closest.distance_squared && f < best.triangle)) {
-      best.triangle = f;
-      best.closest = r;
-    }
-  }
-  if (best.triangle < 0 || best.closest.distance_squared > radius * radius) return std::nullopt;
+  best.triangle = f;
+  best.closest = closest(f);
   const double dist = std::sqrt(best.closest.distance_squared);
   const Vec3 n = pseudo_normal(surface, best.triangle, best.closest.feature);
   best.signed_distance = n.dot(p - best.closest.closest) < 0.0 ? -dist : dist;
@@ -96,15 +93,19 @@ std::optional<SurfaceDistance> signed_distance_to_surface(const CollisionSurface
 
 Penetration penetration(const CollisionSurface& surface_b, const Eigen::VectorXd& x_a,
                         std::span<const Index> nodes_a, double radius) {
-  Penetration out;
-  for (const Index i : nodes_a) {
+  Index count = 0;
+  double depth = 0.0;
+  const auto n = static_cast<std::ptrdiff_t>(nodes_a.size());
+#pragma omp parallel for schedule(static) reduction(+ : count) reduction(max : depth)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const Index i = nodes_a[static_cast<std::size_t>(k)];
     const auto d = signed_distance_to_surface(surface_b, x_a.segment<3>(3 * i), radius);
     if (d && d->signed_distance < 0.0) {
-      ++out.nodes;
-      out.max_depth = std::max(out.max_depth, -d->signed_distance);
+      ++count;
+      depth = std::max(depth, -d->signed_distance);
     }
   }
-  return out;
+  return {count, depth};
 }
 
 }  // namespace softinv

@@ -60,6 +60,48 @@ TEST(AabbTree, BallQueriesCoverBruteForceBeforeAndAfterRefit) {
   }
 }
 
+TEST(AabbTree, NearestEqualsBruteForceWithTies) {
+  // Primitives are the boxes themselves (distance = the box's exterior distance); every box is there twice,
+  // so the nearest always ties and the lower index must win; seeded, several radii, before and after a refit.
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-25.0, 25.0);
+  for (const int n : {1, 7, 300}) {
+    // Every box twice, at indices far apart: exact ties at any distance.
+    const auto doubled = [&] {
+      std::vector<AabbTree::Box> b = random_boxes(rng, n, 20.0);
+      const std::vector<AabbTree::Box> copy = b;
+      b.insert(b.begin(), copy.rbegin(), copy.rend());
+      return b;
+    };
+    std::vector<AabbTree::Box> boxes = doubled();
+    AabbTree tree(boxes);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int k = 0; k < 200; ++k) {
+        const Vec3 p(u(rng), u(rng), u(rng));
+        const double radius = k % 4 == 0 ? 1e9 : 0.5 + 0.05 * k;
+        Index best = -1;
+        double best_d2 = radius * radius;
+        for (Index i = 0; i < 2 * n; ++i) {
+          const double d2 = boxes[static_cast<std::size_t>(i)].squaredExteriorDistance(p);
+          if (d2 < best_d2 || (d2 == best_d2 && best < 0)) {
+            best = i;
+            best_d2 = d2;
+          }
+        }
+        const auto [i, d2] = tree.nearest(p, radius, [&](Index j) {
+          return boxes[static_cast<std::size_t>(j)].squaredExteriorDistance(p);
+        });
+        ASSERT_EQ(i, best) << "n " << n << " point " << p.transpose() << " radius " << radius;
+        if (best >= 0) {
+          EXPECT_EQ(d2, best_d2);
+        }
+      }
+      boxes = doubled();
+      tree.refit(boxes);
+    }
+  }
+}
+
 TEST(AabbTree, EmptyAndBadInput) {
   const AabbTree empty(std::vector<AabbTree::Box>{});
   std::vector<Index> found;

@@ -91,6 +91,22 @@ TEST(SurfaceSignedDistance, SignMatchesPointInTetOnTheNotchedTrunk) {
   EXPECT_GT(inside, 50);
 }
 
+TEST(SurfaceSignedDistance, PenetrationCountsTheNodesInsideAndTheDeepest) {
+  const TetMesh box = generate_box(BoxParams{10.0, 10.0, 10.0}, 2.5);
+  const CollisionSurface surface(1, box.surface, flatten(box.V));
+  // Inside 1 mm, inside 3 mm (the deepest), outside 2 mm, inside 4.5 mm (beyond the 4 mm search), and a
+  // node not in the list (inside 2 mm).
+  Eigen::VectorXd x(15);
+  x << 5, 5, 9, 3, 5, 5, 5, 5, 12, 5, 5, 5.5, 5, 8, 5;
+  const std::vector<Index> nodes{0, 1, 2, 3};
+  const Penetration p = penetration(surface, x, nodes, 4.0);
+  EXPECT_EQ(p.nodes, 2);
+  EXPECT_NEAR(p.max_depth, 3.0, kTol);
+  const Penetration none = penetration(surface, x, std::vector<Index>{2}, 4.0);
+  EXPECT_EQ(none.nodes, 0);
+  EXPECT_EQ(none.max_depth, 0.0);
+}
+
 }  // namespace
 }  // namespace surface_signed_distance_test
 }  // namespace softinv
