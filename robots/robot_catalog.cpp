@@ -11,7 +11,8 @@ const std::vector<RobotDescription>& robot_catalog() {
        "icosahedral body, 20 stiffness cells + a pressure cavity, rolling (Fig. 4, 7)"},
       {RobotKind::TrunkCup, "trunk-cup", "cable trunk holding a deformable cup against gravity (Fig. 8, 10)"},
       {RobotKind::TrunkCupWrap, "trunk-cup-wrap",
-       "gripper trunk curled around a deformable cup lying across it"},
+       "gripper trunk curled around a deformable cup lying across it (the cup overlaps the trunk: a "
+       "benchmark, not a valid grasp; paper/README.md)"},
       {RobotKind::Fingers, "fingers", "soft bar held and shaped by three rigid 3-DoF fingertips (Fig. 11)"},
       {RobotKind::Trunk, "trunk", "SoftRobots tutorial: the cable trunk, tip effector, no contact"},
       {RobotKind::Wheel, "wheel", "SoftRobots tutorial: the 4-cable ring alone, no contact"},
