@@ -2,6 +2,7 @@
 #include "core/collision_plane.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -57,6 +58,13 @@ ContactList plane_contacts(const Eigen::VectorXd& x, std::span<const Index> node
     contacts.push_back(c);
   }
   return contacts;
+}
+
+double depth_below_plane(const Eigen::VectorXd& x, const PlaneObstacle& plane) {
+  const Vec3 n = plane.normal.normalized();
+  double depth = 0.0;
+  for (Index i = 0; 3 * i + 2 < x.size(); ++i) depth = std::max(depth, -n.dot(x.segment<3>(3 * i) - plane.point));
+  return depth;
 }
 
 }  // namespace softinv

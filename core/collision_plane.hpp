@@ -33,4 +33,9 @@ PlaneObstacle tilted_plane(const Vec3& point, const Vec3& up, const Vec3& axis, 
 ContactList plane_contacts(const Eigen::VectorXd& x, std::span<const Index> nodes, int body,
                            const PlaneObstacle& plane, const ProximityParams& params);
 
+/// The deepest of a body's nodes below the plane: max(0, max_i −n·(x_i − point)), mm (0 when none is below).
+/// Every node counts, not only the contact candidates: a node that went deeper than the alarm distance is
+/// no longer a contact, and shows here. @param[in] x  (3n) flattened positions, mm
+double depth_below_plane(const Eigen::VectorXd& x, const PlaneObstacle& plane);
+
 }  // namespace softinv

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "core/collision_plane.hpp"
 #include "core/cable_actuator.hpp"
 #include "core/collision_surface.hpp"
 #include "core/errors.hpp"
@@ -151,6 +152,9 @@ void CircularRobot::update_targets(int step, double /*time*/) {
 
 void CircularRobot::observe(const StepRecord& record) {
   ++steps_;
+  for (const PlaneContactModel& c : scene_.plane_contacts) {
+    plane_depth_max_ = std::max(plane_depth_max_, depth_below_plane(scene_.deformables[static_cast<std::size_t>(c.body)]->x, c.plane));
+  }
   const Vec3& p = record.effector_positions.front();
   const Vec3& t = record.effector_targets.front();
   rolled_ = std::max(rolled_, (p - rest_barycentre_).dot(uphill_));
@@ -164,7 +168,8 @@ void CircularRobot::observe(const StepRecord& record) {
 
 nlohmann::json CircularRobot::measures() const {
   const double mean_contacts = steps_ > 0 ? static_cast<double>(contacts_sum_) / steps_ : 0.0;
-  return {{"rolled_distance", rolled_},
+  return {{"plane_depth_max", plane_depth_max_},
+          {"rolled_distance", rolled_},
           {"rolled_turns", rolled_ / (2.0 * std::numbers::pi * outer_radius_)},
           {"final_advance", final_advance_},
           {"final_error", final_error_},

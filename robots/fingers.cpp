@@ -9,6 +9,7 @@
 #include "core/mesh_generation.hpp"
 #include "core/mesh_io.hpp"
 #include "core/point_embedding.hpp"
+#include "core/surface_signed_distance.hpp"
 #include "robots/robot_catalog.hpp"
 
 namespace softinv::robots {
@@ -119,6 +120,7 @@ FingersRobot::FingersRobot(const RobotOptions& options, const FingersScenario& s
   const std::vector<Vec3> tips = {fingertip_centre(mesh, centre, x_min + 0.25 * length, -normal_, r),
                                   fingertip_centre(mesh, centre, x_min + 0.75 * length, -normal_, r),
                                   fingertip_centre(mesh, centre, x_min + 0.5 * length, normal_, r)};
+  bar_surface_ = std::make_unique<CollisionSurface>(0, mesh.surface, body->x);
   scene_.deformables.push_back(std::move(body));
   for (const Vec3& tip : tips) {
     const int index = scene_.num_bodies();
@@ -184,6 +186,14 @@ void FingersRobot::observe(const StepRecord& record) {
   sticking_sum_ += record.sticking;
   if (record.status != qpcc::Status::solved) ++unsolved_steps_;
   if (record.actuation.size() > 0) max_force_ = std::max(max_force_, record.actuation.cwiseAbs().maxCoeff());
+  bar_surface_->update(scene_.deformables.front()->x);
+  for (const RigidPointBody& tip : scene_.rigid_points) {
+    // The sphere's clearance from the bar: the centre's signed distance to the surface less the radius
+    // (negative: the sphere is into the bar).
+    const double r = scenario_.sphere_radius;
+    const auto d = signed_distance_to_surface(*bar_surface_, tip.x.head<3>(), 3.0 * r);
+    if (d) fingertip_clearance_min_ = std::min(fingertip_clearance_min_, d->signed_distance - r);
+  }
 }
 
 nlohmann::json FingersRobot::measures() const {
@@ -201,6 +211,8 @@ nlohmann::json FingersRobot::measures() const {
   m["mean_sticking"] = static_cast<double>(sticking_sum_) / n;
   m["unsolved_steps"] = unsolved_steps_;
   m["max_fingertip_force"] = max_force_;
+  m["fingertip_clearance_min"] =
+      std::isfinite(fingertip_clearance_min_) ? nlohmann::json(fingertip_clearance_min_) : nlohmann::json();
   return m;
 }
 

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/collision_plane.hpp"
 #include "core/collision_surface.hpp"
 #include "core/errors.hpp"
 #include "core/mesh.hpp"
@@ -182,6 +183,9 @@ void SphericalRobot::update_targets(int step, double /*time*/) {
 
 void SphericalRobot::observe(const StepRecord& record) {
   ++steps_;
+  for (const PlaneContactModel& c : scene_.plane_contacts) {
+    plane_depth_max_ = std::max(plane_depth_max_, depth_below_plane(scene_.deformables[static_cast<std::size_t>(c.body)]->x, c.plane));
+  }
   const Vec3& p = record.effector_positions.front();
   advance_ = (p - rest_barycentre_).dot(direction_);
   max_advance_ = std::max(max_advance_, advance_);
@@ -202,7 +206,8 @@ void SphericalRobot::observe(const StepRecord& record) {
 
 nlohmann::json SphericalRobot::measures() const {
   const double mean_contacts = steps_ > 0 ? static_cast<double>(contacts_sum_) / steps_ : 0.0;
-  return {{"rolled_distance", advance_},
+  return {{"plane_depth_max", plane_depth_max_},
+          {"rolled_distance", advance_},
           {"max_advance", max_advance_},
           {"final_error", final_error_},
           {"mean_contacts", mean_contacts},

@@ -146,6 +146,10 @@ TEST(FingersRobot, DefaultScenarioHoldsAndBendsTheBar) {
   // pinches with two and bends by their shear (2.0 sticking on average, 1.8 mm error).
   constexpr double kThreeFingerGrasp = 2.5;
   EXPECT_GE(m["mean_sticking"].get<double>(), kThreeFingerGrasp) << m.dump();
+  // No fingertip goes into the bar: the contacts keep 1 mm (kFingertipContactDistance), measured 0.83 mm at
+  // the closest; a sphere inside the bar would hold it by overlap, as the wrap grasp's stem does its cup.
+  ASSERT_FALSE(m["fingertip_clearance_min"].is_null()) << m.dump();
+  EXPECT_GT(m["fingertip_clearance_min"].get<double>(), 0.0) << m.dump();
 }
 
 // At rest each fingertip touches the bar at its local minimum of the distance; the patch adds the bar nodes
