@@ -6,8 +6,8 @@
 #include <numbers>
 #include <string>
 
-#include "core/collision_plane.hpp"
 #include "core/cable_actuator.hpp"
+#include "core/collision_plane.hpp"
 #include "core/collision_surface.hpp"
 #include "core/errors.hpp"
 #include "core/mesh.hpp"
@@ -153,7 +153,9 @@ void CircularRobot::update_targets(int step, double /*time*/) {
 void CircularRobot::observe(const StepRecord& record) {
   ++steps_;
   for (const PlaneContactModel& c : scene_.plane_contacts) {
-    plane_depth_max_ = std::max(plane_depth_max_, depth_below_plane(scene_.deformables[static_cast<std::size_t>(c.body)]->x, c.plane));
+    plane_depth_max_ =
+        std::max(plane_depth_max_,
+                 depth_below_plane(scene_.deformables[static_cast<std::size_t>(c.body)]->x, c.plane));
   }
   const Vec3& p = record.effector_positions.front();
   const Vec3& t = record.effector_targets.front();

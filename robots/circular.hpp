@@ -65,7 +65,9 @@ struct CircularScenario {
 };
 
 /// The ring on the slope. Measures: plane_depth_max (mm, the deepest node below the slope over
-/// all steps, core/collision_plane.hpp depth_below_plane; measured 1.95 mm, not investigated; one likely cause: the 0.1 mm alarm is tested at the step's start, so a node that reaches the slope within a step is constrained only from the next); rolled_distance (the barycentre's largest advance along u from its rest
+/// all steps, core/collision_plane.hpp depth_below_plane; measured 1.95 mm, not investigated; one likely
+/// cause: the 0.1 mm alarm is tested at the step's start, so a node that reaches the slope within a step is
+/// constrained only from the next); rolled_distance (the barycentre's largest advance along u from its rest
 /// position, mm: the target moves uphill first), rolled_turns (that advance over the outer circumference),
 /// final_error (‖barycentre − target‖ in the x–y plane after the last step, mm), contact counts (mean and
 /// max contacts; contact variables = 3 × contacts) and the count of steps whose QPCC was not solved.
@@ -100,7 +102,8 @@ class CircularRobot final : public Robot {
   Index contacts_sum_ = 0, contacts_max_ = 0;
   int unsolved_steps_ = 0;
   double max_tension_ = 0.0;
-  double plane_depth_max_ = 0.0;  ///< mm, the deepest node below the ground plane over all steps (depth_below_plane)
+  double plane_depth_max_ =
+      0.0;  ///< mm, the deepest node below the ground plane over all steps (depth_below_plane)
 };
 
 }  // namespace softinv::robots

@@ -67,8 +67,8 @@ struct FingersScenario {
 /// tracking_error_mean and tracking_error_max (‖p − t‖ of the controlled points over all steps, mm),
 /// final_error, contact counts (mean and max; contact variables = 3 × contacts), sticking contacts (mean),
 /// the count of steps whose QPCC was not solved, the largest fingertip force, mN, and fingertip_clearance_min
-/// (mm, the smallest distance between a fingertip sphere and the bar's surface over all steps, negative when a
-/// sphere went into the bar; null when no sphere came within 3 radii). Measured 0.83 mm: the contact
+/// (mm, the smallest distance between a fingertip sphere and the bar's surface over all steps, negative when
+/// a sphere went into the bar; null when no sphere came within 3 radii). Measured 0.83 mm: the contact
 /// distance of 1 mm is kept to 0.17 mm.
 class FingersRobot final : public Robot {
  public:

@@ -184,7 +184,9 @@ void SphericalRobot::update_targets(int step, double /*time*/) {
 void SphericalRobot::observe(const StepRecord& record) {
   ++steps_;
   for (const PlaneContactModel& c : scene_.plane_contacts) {
-    plane_depth_max_ = std::max(plane_depth_max_, depth_below_plane(scene_.deformables[static_cast<std::size_t>(c.body)]->x, c.plane));
+    plane_depth_max_ =
+        std::max(plane_depth_max_,
+                 depth_below_plane(scene_.deformables[static_cast<std::size_t>(c.body)]->x, c.plane));
   }
   const Vec3& p = record.effector_positions.front();
   advance_ = (p - rest_barycentre_).dot(direction_);
@@ -206,16 +208,11 @@ void SphericalRobot::observe(const StepRecord& record) {
 
 nlohmann::json SphericalRobot::measures() const {
   const double mean_contacts = steps_ > 0 ? static_cast<double>(contacts_sum_) / steps_ : 0.0;
-  return {{"plane_depth_max", plane_depth_max_},
-          {"rolled_distance", advance_},
-          {"max_advance", max_advance_},
-          {"final_error", final_error_},
-          {"mean_contacts", mean_contacts},
-          {"mean_contact_variables", 3.0 * mean_contacts},
-          {"max_contacts", contacts_max_},
-          {"unsolved_steps", unsolved_steps_},
-          {"final_pressure", pressure_},
-          {"final_young_min", young_min_},
+  return {{"plane_depth_max", plane_depth_max_}, {"rolled_distance", advance_},
+          {"max_advance", max_advance_},         {"final_error", final_error_},
+          {"mean_contacts", mean_contacts},      {"mean_contact_variables", 3.0 * mean_contacts},
+          {"max_contacts", contacts_max_},       {"unsolved_steps", unsolved_steps_},
+          {"final_pressure", pressure_},         {"final_young_min", young_min_},
           {"final_young_max", young_max_}};
 }
 

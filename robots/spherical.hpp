@@ -68,9 +68,10 @@ std::vector<Index> spread_nodes(const Eigen::MatrixX3d& V, const std::vector<Ind
 Vec3 rolled_point(const Vec3& p0, const Vec3& c0, const Vec3& d, const Vec3& n, double r, double s);
 
 /// The spherical robot. Measures: plane_depth_max (mm, the deepest node below the floor over
-/// all steps, core/collision_plane.hpp depth_below_plane; measured 2.66 mm: not investigated); rolled_distance (the barycentre's advance along d from rest after the last
-/// step, mm), final_error (‖barycentre − goal‖ after the last step, mm), max_advance, contact counts (mean
-/// and max; contact variables = 3 × contacts), unsolved_steps, and the final pressure and moduli range.
+/// all steps, core/collision_plane.hpp depth_below_plane; measured 2.66 mm: not investigated);
+/// rolled_distance (the barycentre's advance along d from rest after the last step, mm), final_error
+/// (‖barycentre − goal‖ after the last step, mm), max_advance, contact counts (mean and max; contact
+/// variables = 3 × contacts), unsolved_steps, and the final pressure and moduli range.
 class SphericalRobot final : public Robot {
  public:
   /// @param[in] options   size (> 0, finite); options.mesh is not supported (the cells need the generator's
@@ -106,7 +107,8 @@ class SphericalRobot final : public Robot {
   Index contacts_sum_ = 0, contacts_max_ = 0;
   int unsolved_steps_ = 0;
   double pressure_ = 0.0, young_min_ = 0.0, young_max_ = 0.0;
-  double plane_depth_max_ = 0.0;  ///< mm, the deepest node below the ground plane over all steps (depth_below_plane)
+  double plane_depth_max_ =
+      0.0;  ///< mm, the deepest node below the ground plane over all steps (depth_below_plane)
 };
 
 }  // namespace softinv::robots

@@ -97,11 +97,13 @@ namespace {
 
 TEST(PlaneDepth, DeepestNodeBelowATiltedPlane) {
   // The plane through (0, 0, 1) with normal (0, 0, 2) (not unit): of the nodes at z = 3, 0.5 and −1.5, two
-  // are below, 0.5 and 2.5 mm; then planes x = −1 (every node on the free side) and x = 1.5 (x = 0 is 1.5 below).
+  // are below, 0.5 and 2.5 mm; then planes x = −1 (every node on the free side) and x = 1.5 (x = 0 is 1.5
+  // below).
   Eigen::VectorXd x(9);
   x << 0, 0, 3, 1, 1, 0.5, 2, 2, -1.5;
   EXPECT_DOUBLE_EQ(depth_below_plane(x, PlaneObstacle{Vec3(0, 0, 1), Vec3(0, 0, 2)}), 2.5);
-  EXPECT_DOUBLE_EQ(depth_below_plane(x, PlaneObstacle{Vec3(-1, 0, 0), Vec3(1, 0, 0)}), 0.0);  // all on the free side
+  EXPECT_DOUBLE_EQ(depth_below_plane(x, PlaneObstacle{Vec3(-1, 0, 0), Vec3(1, 0, 0)}),
+                   0.0);  // all on the free side
   EXPECT_DOUBLE_EQ(depth_below_plane(x, PlaneObstacle{Vec3(1.5, 0, 0), Vec3(1, 0, 0)}), 1.5);
 }
 
