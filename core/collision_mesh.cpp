@@ -98,13 +98,15 @@ ContactList mesh_contacts(const Eigen::VectorXd& x_a, std::span<const Index> nod
   check_inputs(x_a, nodes_a, body_a, surface_b, params);
   const double radius = std::max(params.alarm_distance, params.penetration_depth);
   ContactList contacts;
-  std::vector<Index> tris;
   for (const Index node : nodes_a) {
     const Vec3 p = node_position(x_a, node);
-    tris.clear();
-    surface_b.candidates(p, radius, tris);
+    // The nearest triangle within the radius (ties to the lower index, as keep_closer over every triangle).
+    const Index f =
+        surface_b.tree()
+            .nearest(p, radius, [&](Index g) { return point_to(surface_b, p, g).distance_squared; })
+            .first;
     Closest best;
-    for (const Index f : tris) keep_closer(best, f, point_to(surface_b, p, f));
+    if (f >= 0) keep_closer(best, f, point_to(surface_b, p, f));
     add_if_contact(p, node, body_a, best, surface_b, params, contacts);
   }
   return contacts;

@@ -63,8 +63,7 @@ ContactList plane_contacts(const Eigen::VectorXd& x, std::span<const Index> node
 double depth_below_plane(const Eigen::VectorXd& x, const PlaneObstacle& plane) {
   const Vec3 n = plane.normal.normalized();
   double depth = 0.0;
-  for (Index i = 0; 3 * i + 2 < x.size(); ++i)
-    depth = std::max(depth, -n.dot(x.segment<3>(3 * i) - plane.point));
+  for (Index i = 0; i < x.size() / 3; ++i) depth = std::max(depth, -n.dot(x.segment<3>(3 * i) - plane.point));
   return depth;
 }
 

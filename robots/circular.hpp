@@ -102,8 +102,8 @@ class CircularRobot final : public Robot {
   Index contacts_sum_ = 0, contacts_max_ = 0;
   int unsolved_steps_ = 0;
   double max_tension_ = 0.0;
-  double plane_depth_max_ =
-      0.0;  ///< mm, the deepest node below the ground plane over all steps (depth_below_plane)
+  /// mm, the deepest node below the ground plane over all steps (depth_below_plane)
+  double plane_depth_max_ = 0.0;
 };
 
 }  // namespace softinv::robots

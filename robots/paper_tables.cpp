@@ -159,8 +159,8 @@ std::string table2_markdown(const nlohmann::json& table2) {
 std::string table1_markdown(const nlohmann::json& table1) {
   std::ostringstream md;
   md << "| backend | c. of mass mean (paper) | c. of mass stdev (paper) | orientation mean (paper) | "
-        "orientation stdev "
-        "(paper) | in-plane orientation mean ± stdev | cup dropped |\n|---|---|---|---|---|---|---|\n";
+        "orientation stdev (paper) | in-plane orientation mean ± stdev | cup dropped |\n"
+        "|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const auto& r : table1) {
     if (r["com_error_mean_mm"].is_null()) {
@@ -180,10 +180,9 @@ std::string table1_markdown(const nlohmann::json& table1) {
   }
   md << "\nTarget vs simulation over the trajectory, as the paper's Table I (left half); n/a: the run ended "
         "before the trajectory began (inside the settle phase). The orientation columns give the 3-D angle "
-        "between "
-        "the cup's axis and its target's; the in-plane column is Table I's own definition (\"calculated on "
-        "the plan "
-        "of the greater displacement\"): both axes projected onto the plane the target's axis sweeps.\n";
+        "between the cup's axis and its target's; the in-plane column is Table I's own definition "
+        "(\"calculated on the plan of the greater displacement\"): both axes projected onto the plane the "
+        "target's axis sweeps.\n";
   return md.str();
 }
 

@@ -107,8 +107,8 @@ class SphericalRobot final : public Robot {
   Index contacts_sum_ = 0, contacts_max_ = 0;
   int unsolved_steps_ = 0;
   double pressure_ = 0.0, young_min_ = 0.0, young_max_ = 0.0;
-  double plane_depth_max_ =
-      0.0;  ///< mm, the deepest node below the ground plane over all steps (depth_below_plane)
+  /// mm, the deepest node below the ground plane over all steps (depth_below_plane)
+  double plane_depth_max_ = 0.0;
 };
 
 }  // namespace softinv::robots

@@ -34,8 +34,8 @@ constexpr double kMinTrunkLength = 100.0;  // mm: a mesh shorter than this is no
 // starts this much above the highest trunk node under it, so that no trunk node starts inside the wall between
 // two of its nodes (the alarm distance, 0.6 mm, still makes them contacts from the first step).
 constexpr double kPlacementMargin = 0.15;  // mm
-constexpr double kPenetrationSearch =
-    11.0;  // mm: the depth to which the measures see cup nodes inside the trunk
+// mm: the depth to which the measures see one body's nodes inside the other (the gripper's radius)
+constexpr double kPenetrationSearch = 11.0;
 
 Vec3 mean_of(const Eigen::VectorXd& x, const std::vector<Index>& nodes) {
   Vec3 s = Vec3::Zero();
